@@ -229,7 +229,28 @@ double GridValue(int index) { return std::exp2(index / kGridPerOctave); }
 struct Pole {
   Complex s;
   double phi;  // level of the parabola through s: (Re s + |s|) / 2
+  int branch;  // s = |z|^{1/alpha} exp(i (arg z + 2 pi branch) / alpha)
 };
+
+using ComplexExtended = std::complex<long double>;
+
+// The pole of branch k in x87 extended precision (64-bit significand). A double pole
+// location carries an absolute error of about eps |s| (|log z| / alpha + 1), which e^s
+// turns into a relative error of the same size: for |s| = 1e6 that is 1e-10, far above
+// the function's own rounding when residues cancel each other or the contour part.
+ComplexExtended ExtendedPole(Complex z, double alpha, int branch) {
+  constexpr long double kPiExtended = 3.141592653589793238462643383279502884L;
+  const long double radius =
+      powl(hypotl(z.real(), z.imag()), 1.0L / static_cast<long double>(alpha));
+  const long double angle =
+      (atan2l(z.imag(), z.real()) + 2.0L * kPiExtended * branch) / alpha;
+  return {radius * cosl(angle), radius * sinl(angle)};
+}
+
+// Extended precision carries log2(2^-63 / eps) = 11 more bits.
+constexpr double kExtendedEpsilonRatio = 1.0 / 2048.0;
+// Relative residue rounding above which the poles are located in extended precision.
+constexpr double kExtendedResidueTrigger = 5e-14;
 
 }  // namespace
 
@@ -328,15 +349,83 @@ struct MittagLefflerEvaluator::Impl {
     residue_coefficients = std::move(c);
   }
 
-  // log of the residue at pole s, as a scaled complex.
+  // The residue at pole s, as a scaled complex.
   ScaledComplex Residue(Complex s) const {
+    ScaledComplex r = ExpScaled(s + residue_exponent * std::log(s));
+    r.mantissa *= ResiduePolynomial(s);
+    return r;
+  }
+
+  Complex ResiduePolynomial(Complex s) const {
     Complex poly = 0.0;
     for (std::size_t j = residue_coefficients.size(); j-- > 0;) {
       poly = poly * s + residue_coefficients[j];
     }
-    ScaledComplex r = ExpScaled(s + residue_exponent * std::log(s));
-    r.mantissa *= poly;
+    return poly;
+  }
+
+  // The same residue with e^s taken from the extended-precision pole: only the factor e^s
+  // amplifies the pole's rounding; s^e and the polynomial are well conditioned.
+  ScaledComplex ResidueExtended(ComplexExtended s) const {
+    const Complex s_double(static_cast<double>(s.real()), static_cast<double>(s.imag()));
+    ScaledComplex r = ExpScaled(residue_exponent * std::log(s_double));
+    // e^{Re s} = e^{log_scale} e^{rest} with log_scale a double and the rest exact-ish.
+    const double log_scale = static_cast<double>(s.real());
+    const long double rest = s.real() - static_cast<long double>(log_scale);
+    const long double im = s.imag();
+    const Complex phase(static_cast<double>(cosl(im) * expl(rest)),
+                        static_cast<double>(sinl(im) * expl(rest)));
+    r.mantissa *= phase * ResiduePolynomial(s_double);
+    r.log_scale += log_scale;
     return r;
+  }
+
+  // Appends the residues of poles[first..] to parts and returns their rounding (absolute).
+  // In double precision the pole's rounding makes that about |residue| |s| eps (the
+  // conditioning of e^s); `extended` locates the poles in long double, which removes it
+  // where the residues cancel, e.g. cos(sqrt(200)) = E_2(-200) near its zero.
+  double AddResidues(Complex z, std::size_t first, bool extended,
+                     std::vector<ScaledComplex>* parts) const {
+    double rounding = 0.0;
+    const double log_term = std::abs(std::log(std::abs(z))) / alpha + 2.0;
+    for (std::size_t i = first; i < poles.size(); ++i) {
+      const Pole& pole = poles[i];
+      const double abs_s = std::abs(pole.s);
+      ScaledComplex r;
+      double relative;
+      if (extended) {
+        r = ResidueExtended(ExtendedPole(z, alpha, pole.branch));
+        relative = (4.0 + abs_s * log_term * kExtendedEpsilonRatio) * kEps;
+      } else {
+        r = Residue(pole.s);
+        relative = (4.0 + abs_s) * kEps;
+      }
+      parts->push_back(r);
+      rounding += Magnitude(r) * relative;
+    }
+    return rounding;
+  }
+
+  // Residues in double precision first; again in extended precision when their rounding
+  // would dominate the value's error and exceed kExtendedResidueTrigger of it (the long
+  // double pole costs ~1 us, more than a whole time-grid evaluation). Returns the combined
+  // value with `other_error` (the absolute error of parts[0..]) plus the residue rounding
+  // as its estimate.
+  MittagLefflerResult CombineWithResidues(Complex z, std::vector<ScaledComplex> parts,
+                                          std::size_t first_pole, MittagLefflerMethod method,
+                                          double other_error) const {
+    const std::size_t fixed = parts.size();
+    double rounding = AddResidues(z, first_pole, false, &parts);
+    MittagLefflerResult result = Combine(parts, method, 0.0);
+    if (result.status == MittagLefflerStatus::kOverflow) return result;
+    if (rounding > std::max(kExtendedResidueTrigger * std::abs(result.value), other_error)) {
+      parts.resize(fixed);
+      rounding = AddResidues(z, first_pole, true, &parts);
+      result = Combine(parts, method, 0.0);
+      if (result.status == MittagLefflerStatus::kOverflow) return result;
+    }
+    result.error_estimate = other_error + rounding;
+    return result;
   }
 
   // ---- Taylor series ---------------------------------------------------------------
@@ -479,23 +568,51 @@ struct MittagLefflerEvaluator::Impl {
         integer_gamma ? std::pow(-z, -m) : std::exp(-gamma * std::log(-z));
     *value = prefactor * sum;
     // Remainder after K terms: the integrand of the Hankel integral is the next term times
-    // (1 - s^alpha/z)^{-gamma-...}; on the negative axis s^alpha = rho^alpha e^{+-i alpha pi}
-    // and |1 - x e^{i phi}| >= c with c = |sin phi| if cos phi > 0, else 1. With
-    // |1/Gamma(x)| <= Gamma(1 - x)/pi the remainder is bounded by the next term with its
-    // 1/Gamma replaced by Gamma(1-x)/(pi c^gamma).
+    // (1 - s^alpha/z)^{-gamma-...}. On Hankel rays arg s = +-(pi - psi),
+    // s^alpha / z = x e^{i phi} and |1 - x e^{i phi}| >= c with c = |sin phi| if
+    // cos phi > 0, else 1; with int |e^s s^{-x}| |ds| = Gamma(1 - x) / cos(psi)^{1 - x} the
+    // remainder is bounded by the next term with its 1/Gamma replaced by
+    // Gamma(1-x) / (pi c^gamma cos(psi)^{1-x}). On the negative axis (psi = 0) c vanishes
+    // when a pole lies on the cut (arg z = +-alpha pi, where the expansion's exponential
+    // terms switch on): rays turned by psi avoid it, at the price of the residues of the
+    // poles they sweep over, which are added to the bound (for integer gamma; the branch
+    // points of other gamma have no such simple bound).
     const double theta = std::arg(z);
-    double c = 1.0;
-    for (double sign : {1.0, -1.0}) {
-      const double phi = std::remainder(sign * alpha * kPi - theta, 2.0 * kPi);
-      if (std::cos(phi) > 0.0) c = std::min(c, std::abs(std::sin(phi)));
-    }
     const double next = static_cast<double>(terms_used);
     double log_rising = 0.0;  // log (gamma)_{K} / K!
     for (double j = 0; j < next; ++j) log_rising += std::log((gamma + j) / (j + 1.0));
     const double x = beta - alpha * (gamma + next);
-    const double log_bound = log_rising + std::lgamma(1.0 - x) - std::log(kPi) +
-                             next * std::log(aw) - std::max(1.0, gamma) * std::log(c);
-    const double remainder = c > 0.0 ? std::abs(prefactor) * std::exp(log_bound) : kInf;
+    const double log_next_term =
+        log_rising + std::lgamma(1.0 - x) - std::log(kPi) + next * std::log(aw);
+    const double radius = std::pow(std::abs(z), 1.0 / alpha);
+    const int k_min = static_cast<int>(std::floor(-alpha / 2.0 - theta / (2.0 * kPi)));
+    const int k_max = static_cast<int>(std::ceil(alpha / 2.0 - theta / (2.0 * kPi)));
+    double remainder = kInf;
+    for (double psi : {0.0, 0.2, 0.4, 0.6, 0.8}) {
+      double c = 1.0;
+      for (double sign : {1.0, -1.0}) {
+        const double phi = std::remainder(sign * alpha * (kPi - psi) - theta, 2.0 * kPi);
+        if (std::cos(phi) > 0.0) c = std::min(c, std::abs(std::sin(phi)));
+      }
+      if (!(c > 0.0)) continue;
+      double swept = 0.0;
+      bool bounded = true;
+      for (int k = k_min; k <= k_max && bounded; ++k) {
+        const double angle = std::abs((theta + 2.0 * kPi * k) / alpha);
+        const bool on_cut = std::abs(angle - kPi) <= 1e-12 * kPi;
+        if (!(on_cut || (angle > kPi - psi && angle < kPi))) continue;
+        if (!integer_gamma) {
+          bounded = false;
+        } else {
+          swept += Magnitude(Residue(std::polar(radius, angle)));
+        }
+      }
+      if (!bounded) continue;
+      const double log_bound = log_next_term - std::max(1.0, gamma) * std::log(c) +
+                               (x - 1.0) * std::log(std::cos(psi));
+      remainder = std::min(remainder, std::abs(prefactor) * std::exp(log_bound) + swept);
+      if (psi == 0.0 && c >= 0.25) break;  // turning the rays cannot gain much more
+    }
     *error = remainder + 4.0 * kEps * std::abs(prefactor) * abs_sum;
     return true;
   }
@@ -511,7 +628,7 @@ struct MittagLefflerEvaluator::Impl {
       const int count = static_cast<int>(alpha);
       for (int k = 0; k < count; ++k) {
         const Complex s = std::polar(radius, (theta + 2.0 * kPi * k) / alpha);
-        poles.push_back({s, 0.5 * (s.real() + radius)});
+        poles.push_back({s, 0.5 * (s.real() + radius), k});
       }
       return;
     }
@@ -524,7 +641,7 @@ struct MittagLefflerEvaluator::Impl {
       // Poles on the negative axis lie on the branch cut, inside every parabola: they are
       // not poles of the principal branch (Garrappa 2015, Sec. 4).
       if (phi > 1e-15 * std::max(1.0, radius) && std::abs(angle) < kPi) {
-        poles.push_back({s, phi});
+        poles.push_back({s, phi, k});
       }
     }
     std::sort(poles.begin(), poles.end(),
@@ -690,17 +807,15 @@ struct MittagLefflerEvaluator::Impl {
     return *scratch;
   }
 
-  // Sum of the trapezoidal rule (times exp(-shift)) and the root of the sum of |terms|^2:
-  // each term is rounded at a few eps relative to itself and the roundings add like
-  // independent errors, so the root-sum-square is the scale of the round-off.
-  void ContourSum(const Contour& contour, Complex z, Complex* sum, double* abs_sum,
-                  double* l1_sum) const {
+  // Sum of the trapezoidal rule (times exp(-shift)) and the sum of |terms|, the scale of
+  // its round-off.
+  void ContourSum(const Contour& contour, Complex z, Complex* sum, double* l1_sum) const {
     const int n = contour.parameters.n;
     const Complex* sp = contour.s_pow.data() + n;
     const Complex* w = contour.weight.data() + n;
     const bool real_z = z.imag() == 0.0;
     const double zr = z.real(), zi = z.imag();
-    double re = 0.0, im = 0.0, total_abs = 0.0, l1 = 0.0;
+    double re = 0.0, im = 0.0, l1 = 0.0;
     auto term = [&](int k) -> Complex {
       if (integer_gamma) {
         // w / (s^alpha - z)^m with the division written out: std::complex division
@@ -719,29 +834,23 @@ struct MittagLefflerEvaluator::Impl {
     if (real_z) {
       const Complex t0 = term(0);
       re = t0.real();
-      total_abs = t0.real() * t0.real();
-      // |t| as sqrt(norm): std::abs (hypot) guards against an overflow that would already
-      // have made total_abs infinite, and cost a third of a time-grid evaluation.
+      // |t| as sqrt(norm): std::abs (hypot) guards against an overflow that cannot happen
+      // for these terms, and cost a third of a time-grid evaluation.
       for (int k = 1; k <= n; ++k) {
         const Complex t = term(k);
-        const double norm = std::norm(t);
         re += 2.0 * t.real();
-        total_abs += 2.0 * norm;
-        l1 += 2.0 * std::sqrt(norm);
+        l1 += 2.0 * std::sqrt(std::norm(t));
       }
     } else {
       for (int k = -n; k <= n; ++k) {
         const Complex t = term(k);
-        const double norm = std::norm(t);
         re += t.real();
         im += t.imag();
-        total_abs += norm;
-        l1 += std::sqrt(norm);
+        l1 += std::sqrt(std::norm(t));
       }
     }
     *sum = {re, im};
-    *abs_sum = std::sqrt(total_abs);
-    *l1_sum = l1 + std::abs(term(0));
+    *l1_sum = real_z ? l1 + std::abs(term(0)) : l1;
   }
 
   // ---- Combination of the parts ----------------------------------------------------
@@ -791,70 +900,34 @@ struct MittagLefflerEvaluator::Impl {
     Contour scratch;
     const Contour& contour = GetContour(region, &scratch);
     Complex integral;
-    double abs_sum, l1_sum;
-    ContourSum(contour, z, &integral, &abs_sum, &l1_sum);
-    // A contour right of singularities with exp(mu) eps above the tolerance cancels
-    // systematically, not randomly: bound its round-off by the sum of |terms|.
-    if (region.forced) abs_sum = l1_sum;
-    std::vector<ScaledComplex> parts;
-    parts.push_back({integral, contour.shift});
-    // Round-off of the sum (see ContourSum) plus the quadrature error, which the optimal
-    // parameters keep at the tolerance relative to the value (Garrappa 2015, Sec. 3).
-    double method_error = 4.0 * kEps * abs_sum + std::exp(contour.log_tolerance) * std::abs(integral);
-    double residue_abs = 0.0;
-    for (std::size_t i = region.first_pole_right; i < poles.size(); ++i) {
-      ScaledComplex r = Residue(poles[i].s);
-      parts.push_back(r);
-      // exp(s) rounds at eps |s|: the conditioning of the function itself.
-      residue_abs += std::abs(r.mantissa) * std::exp(r.log_scale - contour.shift) *
-                     (4.0 + std::abs(poles[i].s)) * kEps;
-    }
-    std::vector<ScaledComplex> normalised = parts;
-    MittagLefflerResult result =
-        Combine(parts, MittagLefflerMethod::kLaplace, 0.0);
-    if (result.status == MittagLefflerStatus::kOverflow) return result;
-    result.error_estimate = (method_error + residue_abs) * std::exp(contour.shift);
-    return result;
+    double l1_sum;
+    ContourSum(contour, z, &integral, &l1_sum);
+    // Round-off: each term is rounded at about eps relative to itself, and near-cancelling
+    // terms round alike, so the sum of |terms| (not their root-sum-square) is the scale;
+    // measured against the reference, the error stays below ~1.6 eps sum|terms|. Plus the
+    // quadrature error, which the optimal parameters keep at the tolerance relative to the
+    // value (Garrappa 2015, Sec. 3).
+    const double contour_error =
+        Magnitude({2.0 * kEps * l1_sum + std::exp(contour.log_tolerance) * std::abs(integral),
+                   contour.shift});
+    return CombineWithResidues(z, {{integral, contour.shift}}, region.first_pole_right,
+                               MittagLefflerMethod::kLaplace, contour_error);
   }
 
   MittagLefflerResult ResidueSum(Complex z) {
     FindPoles(z, true);
-    std::vector<ScaledComplex> parts;
-    double rounding = 0.0;
-    for (const Pole& pole : poles) {
-      parts.push_back(Residue(pole.s));
-    }
-    MittagLefflerResult result = Combine(parts, MittagLefflerMethod::kResidues, 0.0);
-    if (result.status == MittagLefflerStatus::kOverflow) return result;
-    for (std::size_t i = 0; i < parts.size(); ++i) {
-      rounding += Magnitude(parts[i]) * ((4.0 + std::abs(poles[i].s)) * kEps);
-    }
-    result.error_estimate = rounding;
-    return result;
+    return CombineWithResidues(z, {}, 0, MittagLefflerMethod::kResidues, 0.0);
   }
 
-  bool Asymptotic(Complex z, MittagLefflerResult* out) {
+  // The expansion, if it converges; *algebraic_error is the error of its algebraic part
+  // alone (out->error_estimate adds the residues' rounding).
+  bool Asymptotic(Complex z, MittagLefflerResult* out, double* algebraic_error) {
     FindPoles(z, false);
     if (!integer_gamma && !poles.empty()) return false;
     Complex algebraic;
-    double algebraic_error;
-    if (!AsymptoticAlgebraic(z, &algebraic, &algebraic_error)) return false;
-    std::vector<ScaledComplex> parts;
-    parts.push_back({algebraic, 0.0});
-    double residue_rounding = 0.0;
-    for (const Pole& pole : poles) {
-      ScaledComplex r = Residue(pole.s);
-      parts.push_back(r);
-      residue_rounding += Magnitude(r) * ((4.0 + std::abs(pole.s)) * kEps);
-    }
-    MittagLefflerResult result = Combine(parts, MittagLefflerMethod::kAsymptotic, 0.0);
-    if (result.status != MittagLefflerStatus::kOverflow) {
-      // The Laplace inversion would carry the same residue rounding; the algebraic part
-      // decides whether the expansion is better.
-      if (!(algebraic_error <= 1e-15 * std::abs(result.value))) return false;
-      result.error_estimate = algebraic_error + residue_rounding;
-    }
-    *out = result;
+    if (!AsymptoticAlgebraic(z, &algebraic, algebraic_error)) return false;
+    *out = CombineWithResidues(z, {{algebraic, 0.0}}, 0, MittagLefflerMethod::kAsymptotic,
+                               *algebraic_error);
     return true;
   }
 
@@ -904,7 +977,24 @@ struct MittagLefflerEvaluator::Impl {
       // The expansion's smallest term is about exp(-|z|^{1/alpha}), so below ~34.5 it cannot
       // reach 1e-15 and is only computed to be rejected (measured: it never won below 33).
       if (!done && az > 1.0 && std::pow(az, 1.0 / alpha) >= kAsymptoticMinScaledModulus) {
-        done = Asymptotic(z, &result);
+        MittagLefflerResult expansion;
+        double algebraic_error;
+        if (Asymptotic(z, &expansion, &algebraic_error)) {
+          // Accepted at once when its algebraic part meets Garrappa's 1e-15 (the Laplace
+          // inversion would carry the same residue rounding). Otherwise the two compete on
+          // their estimates: where the residues nearly cancel the algebraic part, e.g.
+          // E_{1.75,1.75}(-1000) = 1e-7, the expansion rounds at eps relative to the parts
+          // but the contour's quadrature error is 1e-15 relative to its own integral.
+          done = expansion.status == MittagLefflerStatus::kOverflow ||
+                 algebraic_error <= 1e-15 * std::abs(expansion.value);
+          if (!done) {
+            result = Laplace(z);
+            if (!(result.error_estimate <= expansion.error_estimate)) result = expansion;
+            done = true;
+          } else {
+            result = expansion;
+          }
+        }
       }
       if (!done) result = Laplace(z);
     }

@@ -237,7 +237,10 @@ TEST(MittagLeffler, ClosedForms) {
   for (double x : {-700.0, -40.0, -3.0, -0.25, 0.0, 0.7, 2.0, 15.0, 300.0}) {
     EXPECT_NEAR(MittagLeffler(1.0, 1.0, x), std::exp(x), 4e-16 * std::exp(x) * (1 + std::abs(x)));
     const double c = x >= 0 ? std::cosh(std::sqrt(x)) : std::cos(std::sqrt(-x));
-    EXPECT_NEAR(MittagLeffler(2.0, 1.0, x), c, 1e-15 * (1 + std::abs(x)));
+    // std::cosh(std::sqrt(x)) itself is off by about eps sqrt|x| |c| (the rounding of the
+    // square root), so the tolerance is relative to that, not to 1 + |x|.
+    EXPECT_NEAR(MittagLeffler(2.0, 1.0, x), c,
+                4.0 * kEps * (1.0 + std::sqrt(std::abs(x))) * std::max(1.0, std::abs(c)));
   }
   // E_{1/2}(x) = exp(x^2) erfc(-x), for x <= 0 where erfc does not overflow.
   for (double x : {-25.0, -6.0, -1.0, -0.1}) {
