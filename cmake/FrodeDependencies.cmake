@@ -17,6 +17,21 @@ find_package(PkgConfig REQUIRED)
 # FFTW3 ships only a pkg-config file on Debian.
 pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3)
 
+# GNU MPC on MPFR on GMP for the multiprecision fallback of the Mittag-Leffler series
+# (Debian: libmpc-dev brings libmpfr-dev and libgmp-dev). MPFR and GMP ship .pc files,
+# MPC 1.3 does not.
+pkg_check_modules(FRODE_MPFR IMPORTED_TARGET mpfr gmp)
+find_path(FRODE_MPC_INCLUDE_DIR mpc.h)
+find_library(FRODE_MPC_LIBRARY mpc)
+if(NOT FRODE_MPFR_FOUND OR NOT FRODE_MPC_INCLUDE_DIR OR NOT FRODE_MPC_LIBRARY)
+  message(FATAL_ERROR "GNU MPC/MPFR/GMP not found: install the Debian package libmpc-dev "
+                      "(scripts/install-deps.sh)")
+endif()
+add_library(frode_mpc INTERFACE)
+target_include_directories(frode_mpc INTERFACE ${FRODE_MPC_INCLUDE_DIR})
+target_link_libraries(frode_mpc INTERFACE ${FRODE_MPC_LIBRARY} PkgConfig::FRODE_MPFR)
+add_library(Multiprecision::MPC ALIAS frode_mpc)
+
 # Ceres' imported target points at the static archive; link the shared library instead,
 # which keeps link times short and avoids duplicate glog/gflags symbols.
 foreach(config RELEASE RELWITHDEBINFO DEBUG MINSIZEREL NOCONFIG)

@@ -8,6 +8,8 @@ packages=(
   g++ make cmake pkg-config ca-certificates
   # the numerical stack (see docs/architecture.md for what each is used for)
   libsundials-dev libceres-dev libsuitesparse-dev libeigen3-dev libfftw3-dev
+  # multiprecision fallback of the Mittag-Leffler series (brings libmpfr-dev, libgmp-dev)
+  libmpc-dev
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev
   # CLI parsing, JSON output, YAML config files
