@@ -1,0 +1,513 @@
+#include "verification/mittag_leffler_multiprecision.h"
+
+#include <mpc.h>
+#include <mpfr.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <string>
+#include <utility>
+#include <vector>
+
+// Error model (u = 2^-p at working precision p, every MPFR/MPC operation correctly rounded,
+// so each one has relative error <= u, for complex values in modulus):
+//  * z^k by repeated multiplication: <= 1.01 k u relative (k u < 0.01 always holds);
+//  * term c_k z^k: one more rounding; partial sums: <= u |s_k| <= u S_k each, with S_k the
+//    running sum of |terms|;
+//  * coefficient c_k: <= ops_k 2^-P relative at the cache precision P = p + guard, with
+//    ops_k counted while it is built;
+//  * the tail past the last term: the ratio bound rho of |t_{j+1} / t_j| for all j >= K
+//    (Gamma(x) / Gamma(x + alpha) decreases for x > 0 because psi increases there, and
+//    (gamma + j) / (j + 1) <= max(1, (gamma + K) / (K + 1))), so tail <= |t_K| rho / (1 - rho).
+// Term magnitudes for these bounds are taken in log2 space from the multiprecision
+// coefficients, with a 1 % safety factor for the double-precision logarithms.
+
+namespace frode::internal {
+namespace {
+
+constexpr double kEps = std::numeric_limits<double>::epsilon();
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr double kLn2 = 0.693147180559945309417232121458176568;
+// The multiprecision sum must be this accurate relative to |E| before it is rounded to a
+// double: 11 bits below the double's own rounding, so the result is correctly rounded
+// except in rare ties.
+constexpr int kTargetBits = 64;
+constexpr int kMarginBits = 16;
+// Coefficients carry more bits than the sum, so their rounding is a minor error term.
+constexpr int kGuardBits = 32;
+// The recurrence Gamma(x + p) = Gamma(x) x...(x+p-1) costs p multiplications; mpfr_gamma
+// costs roughly as much as 200 of them at 256 bits, so larger p is not worth it.
+constexpr int kMaxRecurrenceNumerator = 192;
+constexpr int kMaxRecurrenceDenominator = 64;
+
+class Real {
+ public:
+  explicit Real(mpfr_prec_t prec) { mpfr_init2(v_, prec); }
+  ~Real() { mpfr_clear(v_); }
+  Real(Real&& other) noexcept {
+    mpfr_init2(v_, MPFR_PREC_MIN);
+    mpfr_swap(v_, other.v_);
+  }
+  Real& operator=(Real&& other) noexcept {
+    mpfr_swap(v_, other.v_);
+    return *this;
+  }
+  Real(const Real&) = delete;
+  Real& operator=(const Real&) = delete;
+  mpfr_ptr get() { return v_; }
+  mpfr_srcptr get() const { return v_; }
+
+ private:
+  mpfr_t v_;
+};
+
+class Complex {
+ public:
+  explicit Complex(mpfr_prec_t prec) { mpc_init2(v_, prec); }
+  ~Complex() { mpc_clear(v_); }
+  Complex(const Complex&) = delete;
+  Complex& operator=(const Complex&) = delete;
+  mpc_ptr get() { return v_; }
+  mpc_srcptr get() const { return v_; }
+
+ private:
+  mpc_t v_;
+};
+
+mpfr_prec_t RoundUpToLimbs(double bits) {
+  const double rounded = 64.0 * std::ceil(std::max(bits, 64.0) / 64.0);
+  return static_cast<mpfr_prec_t>(std::min(rounded, 1e9));
+}
+
+// log2 |x|, -inf for 0 (MPFR's exponent range is far wider than a double's).
+double Log2Abs(mpfr_srcptr x) {
+  if (mpfr_zero_p(x)) return -kInf;
+  if (!mpfr_number_p(x)) return kInf;
+  long exponent = 0;
+  const double mantissa = mpfr_get_d_2exp(&exponent, x, MPFR_RNDN);
+  return std::log2(std::fabs(mantissa)) + static_cast<double>(exponent);
+}
+
+double Log2Abs(mpc_srcptr z) {
+  const double re = Log2Abs(mpc_realref(z)), im = Log2Abs(mpc_imagref(z));
+  const double hi = std::max(re, im), lo = std::min(re, im);
+  if (hi == -kInf || hi == kInf) return hi;
+  return hi + 0.5 * std::log2(1.0 + std::exp2(2.0 * (lo - hi)));
+}
+
+// A cheap lower bound on log2 |z| from the exponents alone (stopping test of every term).
+double Log2AbsLowerBound(mpc_srcptr z) {
+  double best = -kInf;
+  for (mpfr_srcptr part : {mpc_realref(z), mpc_imagref(z)}) {
+    if (mpfr_regular_p(part)) best = std::max(best, static_cast<double>(mpfr_get_exp(part) - 1));
+  }
+  return best;
+}
+
+// log2(2^a + 2^b)
+double Log2Sum(double a, double b) {
+  const double hi = std::max(a, b), lo = std::min(a, b);
+  if (hi == -kInf) return -kInf;
+  return hi + std::log2(1.0 + std::exp2(lo - hi));
+}
+
+// out = a k + b exactly: the precision is set from the exponents, and the widest possible
+// span of two doubles (2^1024 down to 2^-1074) plus 64 bits of k fits in 2300 bits.
+void ExactAffine(double a, std::int64_t k, double b, Real& out) {
+  auto exponent = [](double v) {
+    int e = 0;
+    std::frexp(v, &e);
+    return e;
+  };
+  const int k_bits = k == 0 ? 0 : 64 - __builtin_clzll(static_cast<unsigned long long>(k));
+  int top = std::numeric_limits<int>::min(), bottom = std::numeric_limits<int>::max();
+  if (a != 0.0 && k != 0) {
+    top = std::max(top, exponent(a) + k_bits);
+    bottom = std::min(bottom, exponent(a) - 53);
+  }
+  if (b != 0.0) {
+    top = std::max(top, exponent(b));
+    bottom = std::min(bottom, exponent(b) - 53);
+  }
+  const long bits = top < bottom ? 64 : std::max<long>(64, top - bottom + 4);
+  mpfr_set_prec(out.get(), bits);
+  mpfr_set_d(out.get(), a, MPFR_RNDN);
+  mpfr_mul_si(out.get(), out.get(), static_cast<long>(k), MPFR_RNDN);
+  mpfr_add_d(out.get(), out.get(), b, MPFR_RNDN);
+}
+
+}  // namespace
+
+struct MultiprecisionSeries::Impl {
+  double alpha, beta, gamma;
+  std::string invalid_reason;  // non-empty: every Evaluate refuses
+  // alpha = recurrence_p / recurrence_q exactly; recurrence_q == 0: one mpfr_gamma per k.
+  int recurrence_p = 0, recurrence_q = 0;
+
+  // Multiprecision coefficients c_k = (gamma)_k / (k! Gamma(alpha k + beta)) at coef_prec.
+  mpfr_prec_t coef_prec = 0;
+  std::vector<Real> coef;
+  std::vector<double> coef_ops;        // relative error of c_k <= coef_ops[k] 2^-coef_prec
+  std::vector<double> log2_abs_coef;   // from the MP value; -inf for the exact zeros
+  // State to extend the cache: (gamma)_k / k! for the last k, and Gamma(x_k) of the last k
+  // in each residue class mod q (valid only while x_k > 0, where the product has no pole).
+  Real rising{64};
+  double rising_ops = 0.0;
+  std::vector<Real> chain_gamma;
+  std::vector<double> chain_ops;
+  std::vector<char> chain_valid;
+
+  // Double-precision estimates for the planning pass (x_k, log Gamma(x_k), its sign).
+  std::vector<double> est_x, est_lgamma, est_log2_abs_coef;
+  std::vector<int> est_sign;
+  double est_log2_rising = 0.0;
+
+  Impl(double a, double b, double g) : alpha(a), beta(b), gamma(g) {
+    if (!(std::isfinite(a) && a > 0.0)) invalid_reason = "alpha must be finite and > 0";
+    else if (!std::isfinite(b)) invalid_reason = "beta must be finite";
+    else if (!(std::isfinite(g) && g > 0.0)) invalid_reason = "gamma must be finite and > 0";
+    if (!invalid_reason.empty()) return;
+    // Only an exact binary p/q qualifies: alpha * q is exact for q a power of two, and a
+    // double like 0.1 or 1.9 is not 1/10 or 19/10. Using the recurrence for those would
+    // evaluate the series for the rational neighbour, which changes term k by a relative
+    // ~ k psi(alpha k + beta) * 1e-16, amplified by the cancellation S / |E|: far above
+    // the working precision. They take mpfr_gamma per coefficient instead.
+    for (int q = 1; q <= kMaxRecurrenceDenominator; q *= 2) {
+      const double p = a * q;
+      if (p == std::floor(p) && p >= 1.0 && p <= kMaxRecurrenceNumerator) {
+        recurrence_p = static_cast<int>(p);
+        recurrence_q = q;
+        break;
+      }
+    }
+  }
+
+  void ExtendEstimates(int count) {
+    while (static_cast<int>(est_x.size()) < count) {
+      const int k = static_cast<int>(est_x.size());
+      if (k > 0) est_log2_rising += std::log2((gamma + (k - 1)) / k);
+      const double x = alpha * k + beta;
+      int sign = 1;
+      const double lg = lgamma_r(x, &sign);  // +inf at the poles: coefficient 0
+      est_x.push_back(x);
+      est_lgamma.push_back(lg);
+      est_sign.push_back(sign);
+      est_log2_abs_coef.push_back(est_log2_rising - lg / kLn2);
+    }
+  }
+
+  // Upper bound of |t_{j+1} / t_j| for every j >= k, valid when x_k > 0.
+  double Log2RatioBound(int k, double log2_abs_z) {
+    ExtendEstimates(k + 2);
+    const double rising_ratio = std::max(1.0, (gamma + k) / (k + 1));
+    return log2_abs_z + std::log2(rising_ratio) + (est_lgamma[k] - est_lgamma[k + 1]) / kLn2 +
+           1e-6;  // safety for the rounding of the double logarithms
+  }
+
+  void ResetCoefficients(mpfr_prec_t prec) {
+    coef.clear();
+    coef_ops.clear();
+    log2_abs_coef.clear();
+    coef_prec = prec;
+    mpfr_set_prec(rising.get(), prec);
+    chain_gamma.clear();
+    chain_ops.assign(std::max(recurrence_q, 1), 0.0);
+    chain_valid.assign(std::max(recurrence_q, 1), 0);
+    for (int r = 0; r < std::max(recurrence_q, 1); ++r) chain_gamma.emplace_back(prec);
+  }
+
+  // Makes c_0 .. c_{count-1} available with at least min_prec bits.
+  void EnsureCoefficients(int count, mpfr_prec_t min_prec) {
+    if (min_prec > coef_prec) ResetCoefficients(min_prec);
+    Real x(64), factor(64), g(coef_prec);
+    for (int k = static_cast<int>(coef.size()); k < count; ++k) {
+      if (k == 0) {
+        mpfr_set_ui(rising.get(), 1, MPFR_RNDN);
+        rising_ops = 0.0;
+      } else {
+        ExactAffine(1.0, k - 1, gamma, factor);  // gamma + k - 1, exact
+        mpfr_mul(rising.get(), rising.get(), factor.get(), MPFR_RNDN);
+        mpfr_div_ui(rising.get(), rising.get(), static_cast<unsigned long>(k), MPFR_RNDN);
+        rising_ops += 2.0;
+      }
+      ExactAffine(alpha, k, beta, x);
+      Real c(coef_prec);
+      double ops = 0.0;
+      const int residue = recurrence_q > 0 ? k % recurrence_q : 0;
+      if (mpfr_integer_p(x.get()) && mpfr_sgn(x.get()) <= 0) {
+        mpfr_set_zero(c.get(), 1);  // 1/Gamma vanishes at the poles
+        chain_valid[residue] = 0;
+      } else {
+        mpfr_ptr gamma_x = recurrence_q > 0 ? chain_gamma[residue].get() : g.get();
+        if (recurrence_q > 0 && k >= recurrence_q && chain_valid[residue]) {
+          // x_{k-q} = x - p > 0: multiply by (x - p) (x - p + 1) ... (x - 1), each exact.
+          mpfr_set_prec(factor.get(), mpfr_get_prec(x.get()) + 16);
+          for (int j = recurrence_p; j >= 1; --j) {
+            mpfr_sub_ui(factor.get(), x.get(), static_cast<unsigned long>(j), MPFR_RNDN);
+            mpfr_mul(gamma_x, gamma_x, factor.get(), MPFR_RNDN);
+          }
+          chain_ops[residue] += recurrence_p;
+        } else {
+          mpfr_gamma(gamma_x, x.get(), MPFR_RNDN);
+          chain_ops[residue] = 1.0;
+          chain_valid[residue] = mpfr_sgn(x.get()) > 0;
+        }
+        mpfr_div(c.get(), rising.get(), gamma_x, MPFR_RNDN);  // 0 if Gamma overflowed
+        ops = rising_ops + chain_ops[residue] + 1.0;
+      }
+      log2_abs_coef.push_back(Log2Abs(c.get()));
+      coef.push_back(std::move(c));
+      coef_ops.push_back(ops);
+    }
+  }
+
+  struct Plan {
+    double log2_sum_abs = -kInf;   // log2 of S = sum |t_k|
+    double log2_max_term = -kInf;  // reference scale for the error sums
+    double log2_value_upper = -kInf;
+    double log2_value_guess = -kInf;
+    bool value_reliable = false;   // the double sum has at least a few correct bits
+    int terms = 0;
+  };
+
+  // The planning pass in double precision: S, the largest term, and the value as far as a
+  // double sum can tell it (each term rescaled by the largest so far, so nothing overflows).
+  bool PlanInDouble(std::complex<double> z, int max_terms, Plan* plan, std::string* why) {
+    const double log2_abs_z = std::log2(std::abs(z));
+    const std::complex<double> unit = z / std::abs(z);
+    std::complex<double> phase = 1.0, value = 0.0;
+    double scale = -kInf, sum_abs = 0.0, error = 0.0;
+    for (int k = 0;; ++k) {
+      if (k >= max_terms) {
+        *why = "needs more than " + std::to_string(max_terms) + " terms (limit)";
+        return false;
+      }
+      ExtendEstimates(k + 2);
+      const double l = est_log2_abs_coef[k] + k * log2_abs_z;
+      if (l > scale) {
+        const double shrink = scale == -kInf ? 0.0 : std::exp2(scale - l);
+        sum_abs *= shrink;
+        value *= shrink;
+        error *= shrink;
+        scale = l;
+      }
+      if (l != -kInf) {  // -inf: a pole of Gamma, the term is exactly zero
+        const double a = std::exp2(l - scale);
+        sum_abs += a;
+        value += static_cast<double>(est_sign[k]) * a * phase;
+        error += a * 16.0 * kEps *
+                 (k + 10.0 + std::fabs(est_log2_abs_coef[k]) + k * std::fabs(log2_abs_z) +
+                  std::fabs(scale));
+      }
+      phase *= unit;
+      const double log2_sum = scale + std::log2(sum_abs);
+      if (est_x[k] > 0.0) {
+        const double log2_rho = Log2RatioBound(k, log2_abs_z);
+        if (log2_rho < 0.0) {
+          const double rho = std::exp2(log2_rho);
+          const double log2_tail = l + std::log2(rho / (1.0 - rho));
+          if (l <= log2_sum - 60.0 && log2_tail <= log2_sum - 60.0) {
+            plan->terms = k + 1;
+            break;
+          }
+        }
+      }
+    }
+    plan->log2_max_term = scale;
+    plan->log2_sum_abs = scale + std::log2(sum_abs);
+    const double magnitude = std::abs(value);
+    plan->value_reliable = magnitude > 16.0 * error;
+    plan->log2_value_upper = scale + std::log2(magnitude + error);
+    plan->log2_value_guess =
+        plan->value_reliable
+            ? scale + std::log2(magnitude)
+            // Only an upper bound is known. Guess 128 bits below it, but no deeper than
+            // |E| ~ 1 / S, the deepest cancellation of these entire functions in practice
+            // (exp on the negative axis): over-provisioning a pass by up to 64 bits costs
+            // less than the second pass an optimistic guess would need.
+            : std::min(plan->log2_value_upper,
+                       std::max(-plan->log2_sum_abs, plan->log2_value_upper - 2 * kTargetBits));
+    return true;
+  }
+
+  struct Pass {
+    Complex sum;
+    double log2_error = -kInf;  // absolute bound on |sum - E|
+    int terms = 0;
+    explicit Pass(mpfr_prec_t prec) : sum(prec) {}
+  };
+
+  bool SumAtPrecision(std::complex<double> z, mpfr_prec_t prec, const Plan& plan, int max_terms,
+                      Pass* pass, std::string* why) {
+    const double log2_abs_z = std::log2(std::abs(z));
+    const mpfr_prec_t needed_coef_prec = prec + kGuardBits;
+    Complex z_mp(prec), power(prec), term(prec);
+    mpc_set_d_d(z_mp.get(), z.real(), z.imag(), MPC_RNDNN);  // exact: prec >= 64
+    mpc_set_ui(power.get(), 1, MPC_RNDNN);
+    mpc_set_ui(pass->sum.get(), 0, MPC_RNDNN);
+    const double ref = plan.log2_max_term;
+    double running_abs = 0.0, round_weight = 0.0, coef_weight = 0.0;
+    int small_in_a_row = 0;
+    double log2_tail = -kInf;
+    int k = 0;
+    for (;; ++k) {
+      if (k >= max_terms) {
+        *why = "needs more than " + std::to_string(max_terms) + " terms (limit)";
+        return false;
+      }
+      if (k >= static_cast<int>(coef.size()) || coef_prec < needed_coef_prec) {
+        // Grow in chunks: each call pays the set-up of the loop only once per chunk.
+        EnsureCoefficients(std::min(max_terms, std::max({k + 1, plan.terms + 16, k + k / 4})),
+                           RoundUpToLimbs(static_cast<double>(needed_coef_prec)));
+      }
+      ExtendEstimates(k + 2);
+      if (k > 0) mpc_mul(power.get(), power.get(), z_mp.get(), MPC_RNDNN);
+      mpc_mul_fr(term.get(), power.get(), coef[k].get(), MPC_RNDNN);
+      mpc_add(pass->sum.get(), pass->sum.get(), term.get(), MPC_RNDNN);
+
+      const double l = log2_abs_coef[k] + k * log2_abs_z;
+      const double a = std::exp2(l - ref);
+      running_abs += a;
+      round_weight += (k + 1.0) * a + running_abs;
+      coef_weight += coef_ops[k] * a;
+
+      const double log2_sum = Log2AbsLowerBound(pass->sum.get());
+      const bool small = l <= log2_sum - static_cast<double>(prec);
+      small_in_a_row = small ? small_in_a_row + 1 : 0;
+      if (small_in_a_row >= 2 && est_x[k] > 0.0) {
+        const double log2_rho = Log2RatioBound(k, log2_abs_z);
+        if (log2_rho < 0.0) {
+          const double rho = std::exp2(log2_rho);
+          log2_tail = l + std::log2(rho / (1.0 - rho));
+          if (log2_tail <= log2_sum - static_cast<double>(prec)) break;
+        }
+      }
+    }
+    pass->terms = k + 1;
+    // 1 % covers the (1 + u)^k growth and the double logarithms of the term magnitudes.
+    const double log2_round = ref + std::log2(1.01 * round_weight) - static_cast<double>(prec);
+    const double log2_coef =
+        ref + std::log2(1.01 * coef_weight) - static_cast<double>(coef_prec);
+    pass->log2_error = Log2Sum(Log2Sum(log2_round, log2_coef), log2_tail + std::log2(1.01));
+    return true;
+  }
+};
+
+MultiprecisionSeries::MultiprecisionSeries(double alpha, double beta, double gamma)
+    : alpha_(alpha), beta_(beta), gamma_(gamma),
+      impl_(std::make_unique<Impl>(alpha, beta, gamma)) {}
+MultiprecisionSeries::~MultiprecisionSeries() = default;
+MultiprecisionSeries::MultiprecisionSeries(MultiprecisionSeries&&) noexcept = default;
+MultiprecisionSeries& MultiprecisionSeries::operator=(MultiprecisionSeries&&) noexcept =
+    default;
+
+bool MultiprecisionSeries::UsesGammaRecurrence() const { return impl_->recurrence_q > 0; }
+int MultiprecisionSeries::CachedCoefficients() const {
+  return static_cast<int>(impl_->coef.size());
+}
+int MultiprecisionSeries::CachedPrecisionBits() const {
+  return static_cast<int>(impl_->coef_prec);
+}
+
+MultiprecisionSeriesResult MultiprecisionSeries::Evaluate(std::complex<double> z, int max_bits,
+                                                          int max_terms) {
+  MultiprecisionSeriesResult result;
+  result.value = {kNaN, kNaN};
+  auto refuse = [&](std::string why) {
+    result.ok = false;
+    result.message = std::move(why);
+    return result;
+  };
+  Impl& impl = *impl_;
+  if (!impl.invalid_reason.empty()) return refuse(impl.invalid_reason);
+  if (!std::isfinite(z.real()) || !std::isfinite(z.imag())) return refuse("z is not finite");
+  if (max_bits < kTargetBits + kMarginBits) {
+    return refuse("max_bits " + std::to_string(max_bits) + " is below the minimum " +
+                  std::to_string(kTargetBits + kMarginBits));
+  }
+  max_terms = std::max(max_terms, 1);
+
+  auto finish = [&](mpc_srcptr sum, double log2_error) {
+    const double re = mpfr_get_d(mpc_realref(sum), MPFR_RNDN);
+    const double im = mpfr_get_d(mpc_imagref(sum), MPFR_RNDN);
+    if (!std::isfinite(re) || !std::isfinite(im)) {
+      result.value = {re, im};
+      result.ok = false;
+      result.error_estimate = kInf;
+      result.message = "|E| overflows a double";
+      return result;
+    }
+    result.ok = true;
+    result.value = {re, im};
+    // Rounding each part to double: half an ulp, or half the smallest subnormal.
+    const double to_double = 0.5 * kEps * (std::fabs(re) + std::fabs(im)) + 1e-323;
+    result.error_estimate = to_double + std::exp2(log2_error);
+    return result;
+  };
+
+  if (z == std::complex<double>(0.0, 0.0)) {
+    impl.EnsureCoefficients(1, RoundUpToLimbs(kTargetBits + kGuardBits));
+    Complex sum(impl.coef_prec);
+    mpc_set_fr(sum.get(), impl.coef[0].get(), MPC_RNDNN);
+    result.precision_bits = static_cast<int>(impl.coef_prec);
+    result.terms = 1;
+    return finish(sum.get(), impl.log2_abs_coef[0] + std::log2(impl.coef_ops[0] + 1.0) -
+                                 static_cast<double>(impl.coef_prec));
+  }
+
+  Impl::Plan plan;
+  std::string why;
+  if (!impl.PlanInDouble(z, max_terms, &plan, &why)) return refuse(why);
+  if (plan.log2_sum_abs == -kInf) {
+    result.ok = true;  // every term is an exact zero (poles of 1/Gamma and z^k underflow)
+    result.value = 0.0;
+    return result;
+  }
+  // Bits lost to cancellation plus the growth of the rounding sum (~ 2 K S).
+  auto bits_for = [&](double log2_value, int terms) {
+    return kTargetBits + kMarginBits + (plan.log2_sum_abs - log2_value) +
+           std::log2(2.0 * terms + 4.0);
+  };
+  const int terms_guess = 2 * plan.terms + 10;
+  const double least_bits = bits_for(plan.log2_value_upper, terms_guess);
+  const double guess_bits = bits_for(plan.log2_value_guess, terms_guess);
+  if (least_bits > max_bits) {
+    return refuse("needs " + std::to_string(static_cast<long>(std::ceil(least_bits))) +
+                  " bits, limit " + std::to_string(max_bits));
+  }
+  if (plan.value_reliable && guess_bits > max_bits) {
+    return refuse("needs " + std::to_string(static_cast<long>(std::ceil(guess_bits))) +
+                  " bits, limit " + std::to_string(max_bits));
+  }
+  mpfr_prec_t prec = std::min<mpfr_prec_t>(RoundUpToLimbs(guess_bits), max_bits);
+
+  for (int pass_count = 1;; ++pass_count) {
+    Impl::Pass pass(prec);
+    if (!impl.SumAtPrecision(z, prec, plan, max_terms, &pass, &why)) return refuse(why);
+    result.precision_bits = static_cast<int>(prec);
+    result.terms = pass.terms;
+    result.passes = pass_count;
+    const double log2_value = Log2Abs(pass.sum.get());
+    const double correct_bits = log2_value - pass.log2_error;
+    if (correct_bits >= kTargetBits) return finish(pass.sum.get(), pass.log2_error);
+    if (prec >= max_bits) {
+      const double more = correct_bits >= 2.0 ? kTargetBits + 8 - correct_bits : prec;
+      return refuse("needs " + std::to_string(static_cast<long>(prec + std::ceil(more))) +
+                    " bits, limit " + std::to_string(max_bits));
+    }
+    // The sum has correct_bits good bits: raise by the shortfall. With none (pure round-off
+    // noise, |E| below the error bound) the cancellation is unknown: double the precision.
+    const double next_bits = correct_bits >= 2.0 ? prec + kTargetBits + 8 - correct_bits
+                                                 : 2.0 * static_cast<double>(prec);
+    if (correct_bits >= 2.0 && next_bits > max_bits) {
+      return refuse("needs " + std::to_string(static_cast<long>(std::ceil(next_bits))) +
+                    " bits, limit " + std::to_string(max_bits));
+    }
+    prec = std::min<mpfr_prec_t>(std::max(RoundUpToLimbs(next_bits), prec + 64), max_bits);
+  }
+}
+
+}  // namespace frode::internal
