@@ -31,6 +31,7 @@ constexpr double kEps = std::numeric_limits<double>::epsilon();
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kLn2 = 0.693147180559945309417232121458176568;
+constexpr double kPi = 3.141592653589793238462643383279502884;
 // The multiprecision sum must be this accurate relative to |E| before it is rounded to a
 // double: 11 bits below the double's own rounding, so the result is correctly rounded
 // except in rare ties.
@@ -321,15 +322,22 @@ struct MultiprecisionSeries::Impl {
     const double magnitude = std::abs(value);
     plan->value_reliable = magnitude > 16.0 * error;
     plan->log2_value_upper = scale + std::log2(magnitude + error);
-    plan->log2_value_guess =
-        plan->value_reliable
-            ? scale + std::log2(magnitude)
-            // Only an upper bound is known. Guess 128 bits below it, but no deeper than
-            // |E| ~ 1 / S, the deepest cancellation of these entire functions in practice
-            // (exp on the negative axis): over-provisioning a pass by up to 64 bits costs
-            // less than the second pass an optimistic guess would need.
-            : std::min(plan->log2_value_upper,
-                       std::max(-plan->log2_sum_abs, plan->log2_value_upper - 2 * kTargetBits));
+    if (plan->value_reliable) {
+      plan->log2_value_guess = scale + std::log2(magnitude);
+    } else {
+      // Only an upper bound is known: guess from the asymptotics. In the growth sector
+      // |arg z| < alpha pi / 2, |E| ~ exp(Re z^{1/alpha}) ~ S^{cos(arg z / alpha)}; outside
+      // it |E| ~ |z|^-gamma; both with 16 bits to spare for the power-law factors. Never
+      // deeper than |E| ~ 1 / S, the deepest cancellation seen in practice (exp on the
+      // negative axis); an optimistic guess costs a second pass, found a posteriori.
+      const double theta = std::fabs(std::arg(z));
+      const double asymptotic =
+          theta < alpha * kPi / 2
+              ? plan->log2_sum_abs * std::cos(theta / alpha) - 16.0
+              : -gamma * std::max(0.0, log2_abs_z) - 16.0;
+      plan->log2_value_guess =
+          std::min(plan->log2_value_upper, std::max(-plan->log2_sum_abs, asymptotic));
+    }
     return true;
   }
 
@@ -498,10 +506,13 @@ MultiprecisionSeriesResult MultiprecisionSeries::Evaluate(std::complex<double> z
       return refuse("needs " + std::to_string(static_cast<long>(prec + std::ceil(more))) +
                     " bits, limit " + std::to_string(max_bits));
     }
-    // The sum has correct_bits good bits: raise by the shortfall. With none (pure round-off
-    // noise, |E| below the error bound) the cancellation is unknown: double the precision.
-    const double next_bits = correct_bits >= 2.0 ? prec + kTargetBits + 8 - correct_bits
-                                                 : 2.0 * static_cast<double>(prec);
+    // The sum has correct_bits good bits: raise by the shortfall.
+    // With none (pure round-off noise, |E| below the error bound) the cancellation is
+    // unknown: assume the deepest plausible one (|E| ~ 1 / S) if that is more, else double.
+    const double next_bits =
+        correct_bits >= 2.0
+            ? prec + kTargetBits + 8 - correct_bits
+            : std::max(2.0 * static_cast<double>(prec), bits_for(-plan.log2_sum_abs, pass.terms));
     if (correct_bits >= 2.0 && next_bits > max_bits) {
       return refuse("needs " + std::to_string(static_cast<long>(std::ceil(next_bits))) +
                     " bits, limit " + std::to_string(max_bits));
