@@ -160,6 +160,20 @@ TEST(MultiprecisionSeries, MovedObjectKeepsItsCache) {
   EXPECT_EQ(first.value, again.value);
 }
 
+// Coefficients computed for a deep cancellation serve a later, easier z unchanged.
+TEST(MultiprecisionSeries, HigherPrecisionCoefficientsServeLowerPrecision) {
+  MultiprecisionSeries series(1, 1, 1);
+  ASSERT_TRUE(series.Evaluate(-50.0).ok);
+  const int bits = series.CachedPrecisionBits();
+  const int count = series.CachedCoefficients();
+  const MultiprecisionSeriesResult r = series.Evaluate(-2.0);
+  ASSERT_TRUE(r.ok) << r.message;
+  EXPECT_LT(r.precision_bits, bits);
+  EXPECT_EQ(series.CachedPrecisionBits(), bits);
+  EXPECT_EQ(series.CachedCoefficients(), count);
+  EXPECT_LE(std::abs(r.value - 0.1353352832366127), 4 * kEps * 0.1353352832366127);
+}
+
 double Microseconds(std::chrono::steady_clock::duration d) {
   return std::chrono::duration<double, std::micro>(d).count();
 }
