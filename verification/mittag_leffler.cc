@@ -1,5 +1,7 @@
 #include "verification/mittag_leffler.h"
 
+#include "verification/mittag_leffler_multiprecision.h"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -251,6 +253,17 @@ ComplexExtended ExtendedPole(Complex z, double alpha, int branch) {
 constexpr double kExtendedEpsilonRatio = 1.0 / 2048.0;
 // Relative residue rounding above which the poles are located in extended precision.
 constexpr double kExtendedResidueTrigger = 5e-14;
+// Estimated relative error above which the Laplace inversion tries its other regions.
+constexpr double kOtherRegionsTrigger = 5e-14;
+// Estimated relative error above which the multiprecision series is tried: the double
+// result cannot certify the 1e-13 the accuracy tests demand.
+constexpr double kMultiprecisionTrigger = 1e-13;
+// Limits of that fallback: its cost grows with the terms (~ e |z|^{1/alpha} / alpha) and
+// the bits (~ |z|^{1/alpha} / ln 2 where the series cancels); beyond these a value keeps
+// its double-precision estimate and status.
+constexpr double kMultiprecisionMaxScaledModulus = 400.0;
+constexpr int kMultiprecisionMaxBits = 1024;
+constexpr int kMultiprecisionMaxTerms = 6000;
 
 }  // namespace
 
@@ -272,6 +285,7 @@ const char* ToString(MittagLefflerMethod method) {
     case MittagLefflerMethod::kAsymptotic: return "asymptotic";
     case MittagLefflerMethod::kLaplace: return "laplace";
     case MittagLefflerMethod::kResidues: return "residues";
+    case MittagLefflerMethod::kMultiprecisionSeries: return "multiprecision_series";
   }
   return "unknown";
 }
@@ -308,6 +322,9 @@ struct MittagLefflerEvaluator::Impl {
   bool series_complete = false;
   std::vector<double> asymptotic_coefficients;  // (gamma)_k / (k! Gamma(beta - alpha(gamma + k)))
   bool asymptotic_complete = false;
+
+  // Created on the first value the double algorithms cannot certify.
+  std::unique_ptr<internal::MultiprecisionSeries> multiprecision;
 
   std::unordered_map<std::uint64_t, Contour> contours;
   std::unordered_map<std::uint64_t, ContourParameters> parameter_cache;
@@ -807,15 +824,32 @@ struct MittagLefflerEvaluator::Impl {
     return *scratch;
   }
 
-  // Sum of the trapezoidal rule (times exp(-shift)) and the sum of |terms|, the scale of
-  // its round-off.
-  void ContourSum(const Contour& contour, Complex z, Complex* sum, double* l1_sum) const {
+  // The trapezoidal rule (times exp(-shift)) with what its error estimate needs: the sum
+  // of |terms|, the scale of its round-off; the rule with step 2h (the even nodes), whose
+  // difference from the full rule measures the discretisation error; and the last two
+  // terms at each end, whose ratio bounds the terms left out (they decay like
+  // exp(-mu u^2), each ratio smaller than the one before).
+  struct ContourSumResult {
+    Complex sum;
+    Complex coarse_sum;  // step 2h
+    double l1 = 0.0;
+    double end_terms = 0.0;         // |t_n| (+ |t_-n|)
+    double next_to_end_terms = 0.0;  // |t_{n-1}| (+ |t_{1-n}|)
+
+    double Truncation() const {
+      if (!(next_to_end_terms > end_terms)) return end_terms;
+      const double ratio = end_terms / next_to_end_terms;
+      return end_terms * ratio / (1.0 - ratio);
+    }
+  };
+
+  ContourSumResult ContourSum(const Contour& contour, Complex z) const {
     const int n = contour.parameters.n;
     const Complex* sp = contour.s_pow.data() + n;
     const Complex* w = contour.weight.data() + n;
     const bool real_z = z.imag() == 0.0;
     const double zr = z.real(), zi = z.imag();
-    double re = 0.0, im = 0.0, l1 = 0.0;
+    double re = 0.0, im = 0.0, even_re = 0.0, even_im = 0.0, l1 = 0.0;
     auto term = [&](int k) -> Complex {
       if (integer_gamma) {
         // w / (s^alpha - z)^m with the division written out: std::complex division
@@ -831,26 +865,41 @@ struct MittagLefflerEvaluator::Impl {
       // singularities since the cuts are the segments from 0 to each singularity.
       return w[k] * std::exp(-gamma * std::log(1.0 - z * sp[k]));
     };
+    ContourSumResult out;
     if (real_z) {
       const Complex t0 = term(0);
-      re = t0.real();
+      re = even_re = t0.real();
+      l1 = std::abs(t0);
       // |t| as sqrt(norm): std::abs (hypot) guards against an overflow that cannot happen
       // for these terms, and cost a third of a time-grid evaluation.
       for (int k = 1; k <= n; ++k) {
         const Complex t = term(k);
         re += 2.0 * t.real();
-        l1 += 2.0 * std::sqrt(std::norm(t));
+        if ((k & 1) == 0) even_re += 2.0 * t.real();
+        const double abs_t = std::sqrt(std::norm(t));
+        l1 += 2.0 * abs_t;
+        if (k == n) out.end_terms = 2.0 * abs_t;
+        if (k == n - 1) out.next_to_end_terms = 2.0 * abs_t;
       }
     } else {
       for (int k = -n; k <= n; ++k) {
         const Complex t = term(k);
         re += t.real();
         im += t.imag();
-        l1 += std::sqrt(std::norm(t));
+        if ((k & 1) == 0) {
+          even_re += t.real();
+          even_im += t.imag();
+        }
+        const double abs_t = std::sqrt(std::norm(t));
+        l1 += abs_t;
+        if (k == n || k == -n) out.end_terms += abs_t;
+        if (k == n - 1 || k == 1 - n) out.next_to_end_terms += abs_t;
       }
     }
-    *sum = {re, im};
-    *l1_sum = real_z ? l1 + std::abs(term(0)) : l1;
+    out.sum = {re, im};
+    out.coarse_sum = 2.0 * Complex(even_re, even_im);
+    out.l1 = l1;
+    return out;
   }
 
   // ---- Combination of the parts ----------------------------------------------------
@@ -897,20 +946,49 @@ struct MittagLefflerEvaluator::Impl {
       result.message = "no usable integration contour";
       return result;
     }
+    MittagLefflerResult result = LaplaceInRegion(z, region);
+    if (result.status == MittagLefflerStatus::kOverflow ||
+        result.error_estimate <= kOtherRegionsTrigger * std::abs(result.value)) {
+      return result;
+    }
+    // The region with the fewest nodes can leave the value as a small difference of the
+    // contour part and the residues: E_{a,a}(z) = O(z^-2) near the negative axis, where
+    // a pole left of the contour contributes O(1). Another admissible region, right of
+    // that pole, integrates the small value directly; its estimate decides.
+    const std::size_t first = integer_gamma ? 0 : poles.size();
+    for (std::size_t j = first; j <= poles.size(); ++j) {
+      if (j == region.first_pole_right) continue;
+      const double left = j == 0 ? 0.0 : poles[j - 1].phi;
+      const double right = j == poles.size() ? kInf : poles[j].phi;
+      if (!(left < kLogTolerance - kLogEps) || !(left < right)) continue;
+      const Region other = RegionParameters(j, 0, kLogTolerance, false);
+      if (!other.parameters.usable() || other.parameters.n > 4 * kMaxHalfNodes) continue;
+      MittagLefflerResult candidate = LaplaceInRegion(z, other);
+      if (candidate.error_estimate < result.error_estimate) result = candidate;
+    }
+    return result;
+  }
+
+  MittagLefflerResult LaplaceInRegion(Complex z, const Region& region) {
     Contour scratch;
     const Contour& contour = GetContour(region, &scratch);
-    Complex integral;
-    double l1_sum;
-    ContourSum(contour, z, &integral, &l1_sum);
+    const ContourSumResult rule = ContourSum(contour, z);
     // Round-off: each term is rounded at about eps relative to itself, and near-cancelling
     // terms round alike, so the sum of |terms| (not their root-sum-square) is the scale;
-    // measured against the reference, the error stays below ~1.6 eps sum|terms|. Plus the
-    // quadrature error, which the optimal parameters keep at the tolerance relative to the
-    // value (Garrappa 2015, Sec. 3).
+    // measured against the reference, the error stays below ~1.6 eps sum|terms|.
+    // Quadrature: the optimal parameters aim at the tolerance relative to the value
+    // (Garrappa 2015, Sec. 3), but their bounds are relative to the integrand's scale, not
+    // to a value that is small beside it. The rule itself says more: the discretisation
+    // error falls like exp(-2 pi d / h), so the step-h error is about the square of the
+    // step-2h error over the scale; the end terms bound the truncation.
+    // (n = 1 has no next-to-end term: Truncation() then takes the end terms whole.)
+    const double discretisation =
+        rule.l1 > 0.0 ? std::norm(rule.sum - rule.coarse_sum) / rule.l1 : 0.0;
+    const double quadrature = std::max({std::exp(contour.log_tolerance) * std::abs(rule.sum),
+                                        discretisation, rule.Truncation()});
     const double contour_error =
-        Magnitude({2.0 * kEps * l1_sum + std::exp(contour.log_tolerance) * std::abs(integral),
-                   contour.shift});
-    return CombineWithResidues(z, {{integral, contour.shift}}, region.first_pole_right,
+        Magnitude({2.0 * kEps * rule.l1 + quadrature, contour.shift});
+    return CombineWithResidues(z, {{rule.sum, contour.shift}}, region.first_pole_right,
                                MittagLefflerMethod::kLaplace, contour_error);
   }
 
@@ -929,6 +1007,26 @@ struct MittagLefflerEvaluator::Impl {
     *out = CombineWithResidues(z, {{algebraic, 0.0}}, 0, MittagLefflerMethod::kAsymptotic,
                                *algebraic_error);
     return true;
+  }
+
+  // The Taylor series at a working precision raised by its own cancellation, where the
+  // double-precision result's estimate misses the target: near-cancelling contour parts
+  // and residues (E_{1.5,-0.5}(-200) = 9e-5 from terms of size 1e-2), and the branch
+  // points of non-integer gamma, which no contour left of them can avoid. Replaces the
+  // result only if its estimate is smaller.
+  void MultiprecisionFallback(Complex z, MittagLefflerResult* result) {
+    if (!(std::pow(std::abs(z), 1.0 / alpha) <= kMultiprecisionMaxScaledModulus)) return;
+    if (!multiprecision) {
+      multiprecision = std::make_unique<internal::MultiprecisionSeries>(alpha, beta, gamma);
+    }
+    const internal::MultiprecisionSeriesResult series =
+        multiprecision->Evaluate(z, kMultiprecisionMaxBits, kMultiprecisionMaxTerms);
+    if (!series.ok || !(series.error_estimate < result->error_estimate)) return;
+    MittagLefflerResult replaced;
+    replaced.value = series.value;
+    replaced.error_estimate = series.error_estimate;
+    replaced.method = MittagLefflerMethod::kMultiprecisionSeries;
+    *result = replaced;
   }
 
   MittagLefflerResult Evaluate(Complex z) {
@@ -997,6 +1095,10 @@ struct MittagLefflerEvaluator::Impl {
         }
       }
       if (!done) result = Laplace(z);
+    }
+    if (result.status != MittagLefflerStatus::kOverflow &&
+        !(result.error_estimate <= kMultiprecisionTrigger * std::abs(result.value))) {
+      MultiprecisionFallback(z, &result);
     }
     // Real parameters and real z: the series has real coefficients, so the value is real;
     // the imaginary part is round-off of complex residues (e.g. polar(r, pi)).

@@ -22,7 +22,11 @@
 //    rule on an optimal parabolic contour placed between the singularities, plus the
 //    residues of the poles left to its right.
 //  * alpha in {1, 2}, integer gamma and alpha gamma - beta a nonnegative integer: the
-//    Laplace transform is rational and the value is exactly the sum of its residues.
+//    Laplace transform is rational and the value is exactly the sum of its residues;
+//  * where the chosen double-precision result's own error estimate exceeds 1e-13 |E|
+//    (near-cancelling parts, branch points of non-integer gamma) and |z|^{1/alpha} <= 400:
+//    the Taylor series in multiprecision arithmetic (GNU MPC/MPFR), its working precision
+//    raised by its own cancellation.
 // The target accuracy is Garrappa's, |E - E~| <= 1e-15 (1 + |E|), with relative accuracy
 // close to the conditioning of the function wherever the magnitude allows it.
 //
@@ -71,6 +75,7 @@ enum class MittagLefflerMethod {
   kAsymptotic,    // asymptotic expansion for large |z|
   kLaplace,       // Garrappa's optimal parabolic contour (+ residues)
   kResidues,      // rational Laplace transform: exact residue sum
+  kMultiprecisionSeries,  // Taylor series in MPFR/MPC at a precision set by its cancellation
 };
 const char* ToString(MittagLefflerMethod method);
 
