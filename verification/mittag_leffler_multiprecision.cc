@@ -327,14 +327,16 @@ struct MultiprecisionSeries::Impl {
     } else {
       // Only an upper bound is known: guess from the asymptotics. In the growth sector
       // |arg z| < alpha pi / 2, |E| ~ exp(Re z^{1/alpha}) ~ S^{cos(arg z / alpha)}; outside
-      // it |E| ~ |z|^-gamma; both with 16 bits to spare for the power-law factors. Never
-      // deeper than |E| ~ 1 / S, the deepest cancellation seen in practice (exp on the
-      // negative axis); an optimistic guess costs a second pass, found a posteriori.
+      // it |E| ~ |z|^-gamma, or less where that coefficient vanishes (exp), so also 128
+      // bits below the bound; 16 bits to spare for the power-law factors. Never deeper than
+      // |E| ~ 1 / S, the deepest cancellation seen in practice (exp on the negative axis);
+      // an optimistic guess costs a second pass, found a posteriori.
       const double theta = std::fabs(std::arg(z));
       const double asymptotic =
           theta < alpha * kPi / 2
               ? plan->log2_sum_abs * std::cos(theta / alpha) - 16.0
-              : -gamma * std::max(0.0, log2_abs_z) - 16.0;
+              : std::min(plan->log2_value_upper - 2 * kTargetBits,
+                         -gamma * std::max(0.0, log2_abs_z) - 16.0);
       plan->log2_value_guess =
           std::min(plan->log2_value_upper, std::max(-plan->log2_sum_abs, asymptotic));
     }
@@ -483,7 +485,7 @@ MultiprecisionSeriesResult MultiprecisionSeries::Evaluate(std::complex<double> z
   const double least_bits = bits_for(plan.log2_value_upper, terms_guess);
   const double guess_bits = bits_for(plan.log2_value_guess, terms_guess);
   if (least_bits > max_bits) {
-    return refuse("needs " + std::to_string(static_cast<long>(std::ceil(least_bits))) +
+    return refuse("needs at least " + std::to_string(static_cast<long>(std::ceil(least_bits))) +
                   " bits, limit " + std::to_string(max_bits));
   }
   if (plan.value_reliable && guess_bits > max_bits) {
@@ -502,8 +504,12 @@ MultiprecisionSeriesResult MultiprecisionSeries::Evaluate(std::complex<double> z
     const double correct_bits = log2_value - pass.log2_error;
     if (correct_bits >= kTargetBits) return finish(pass.sum.get(), pass.log2_error);
     if (prec >= max_bits) {
-      const double more = correct_bits >= 2.0 ? kTargetBits + 8 - correct_bits : prec;
-      return refuse("needs " + std::to_string(static_cast<long>(prec + std::ceil(more))) +
+      if (correct_bits < 2.0) {
+        return refuse("needs more than " + std::to_string(max_bits) + " bits, limit " +
+                      std::to_string(max_bits) + " (the sum at the limit is all round-off)");
+      }
+      const double needed = prec + kTargetBits + 8 - correct_bits;
+      return refuse("needs " + std::to_string(static_cast<long>(std::ceil(needed))) +
                     " bits, limit " + std::to_string(max_bits));
     }
     // The sum has correct_bits good bits: raise by the shortfall.
