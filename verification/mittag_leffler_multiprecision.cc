@@ -148,10 +148,18 @@ struct MultiprecisionSeries::Impl {
   // alpha = recurrence_p / recurrence_q exactly; recurrence_q == 0: one mpfr_gamma per k.
   int recurrence_p = 0, recurrence_q = 0;
 
-  // Multiprecision coefficients c_k = (gamma)_k / (k! Gamma(alpha k + beta)) at coef_prec.
+  // Multiprecision coefficients c_k = (gamma)_k / (k! Gamma(alpha k + beta)), c_k at
+  // coef_bits[k] bits. With the recurrence all share coef_prec (the chain is sequential
+  // and cheap); without it each has the precision its term needed so far, since most terms
+  // lie far below sum |terms| and one mpfr_gamma costs ~ prec^1.6.
   mpfr_prec_t coef_prec = 0;
   std::vector<Real> coef;
-  std::vector<double> coef_ops;        // relative error of c_k <= coef_ops[k] 2^-coef_prec
+  std::vector<mpfr_prec_t> coef_bits;
+  std::vector<double> coef_ops;        // relative error of c_k <= coef_ops[k] 2^-coef_bits[k]
+  mpfr_prec_t max_coef_bits = 0;
+  // Without the recurrence: (gamma)_k / k! for every k at rising_prec >= every coef_bits.
+  std::vector<Real> rising_values;
+  mpfr_prec_t rising_prec = 0;
   std::vector<double> log2_abs_coef;   // from the MP value; -inf for the exact zeros
   // State to extend the cache: (gamma)_k / k! for the last k, and Gamma(x_k) of the last k
   // in each residue class mod q (valid only while x_k > 0, where the product has no pole).
@@ -210,6 +218,7 @@ struct MultiprecisionSeries::Impl {
 
   void ResetCoefficients(mpfr_prec_t prec) {
     coef.clear();
+    coef_bits.clear();
     coef_ops.clear();
     log2_abs_coef.clear();
     coef_prec = prec;
@@ -261,7 +270,71 @@ struct MultiprecisionSeries::Impl {
       }
       log2_abs_coef.push_back(Log2Abs(c.get()));
       coef.push_back(std::move(c));
+      coef_bits.push_back(coef_prec);
       coef_ops.push_back(ops);
+      max_coef_bits = std::max(max_coef_bits, coef_prec);
+    }
+  }
+
+  // Without the recurrence: (gamma)_k / k! for k < count at >= prec bits (2 roundings each).
+  void EnsureRising(int count, mpfr_prec_t prec) {
+    if (prec > rising_prec) {
+      rising_values.clear();
+      rising_prec = prec;
+    }
+    Real factor(64);
+    for (int k = static_cast<int>(rising_values.size()); k < count; ++k) {
+      Real r(rising_prec);
+      if (k == 0) {
+        mpfr_set_ui(r.get(), 1, MPFR_RNDN);
+      } else {
+        ExactAffine(1.0, k - 1, gamma, factor);  // gamma + k - 1, exact
+        mpfr_mul(r.get(), rising_values[k - 1].get(), factor.get(), MPFR_RNDN);
+        mpfr_div_ui(r.get(), r.get(), static_cast<unsigned long>(k), MPFR_RNDN);
+      }
+      rising_values.push_back(std::move(r));
+    }
+  }
+
+  // Without the recurrence: c_k with at least prec bits (k <= number cached). The rising
+  // factorial has rising_prec >= prec bits and 2k roundings, the Gamma value and the
+  // division one each: relative error <= (2k + 2) 2^-prec.
+  void EnsureDirectCoefficient(int k, mpfr_prec_t prec) {
+    if (k < static_cast<int>(coef.size()) && coef_bits[k] >= prec) return;
+    EnsureRising(k + 1, prec);
+    Real x(64), c(prec);
+    ExactAffine(alpha, k, beta, x);
+    double ops = 0.0;
+    if (mpfr_integer_p(x.get()) && mpfr_sgn(x.get()) <= 0) {
+      mpfr_set_zero(c.get(), 1);  // 1/Gamma vanishes at the poles
+    } else {
+      Real g(prec);
+      mpfr_gamma(g.get(), x.get(), MPFR_RNDN);
+      mpfr_div(c.get(), rising_values[k].get(), g.get(), MPFR_RNDN);  // 0 if Gamma overflowed
+      ops = 2.0 * k + 2.0;
+    }
+    const double log2_abs = Log2Abs(c.get());
+    if (k == static_cast<int>(coef.size())) {
+      coef.push_back(std::move(c));
+      coef_bits.push_back(prec);
+      coef_ops.push_back(ops);
+      log2_abs_coef.push_back(log2_abs);
+    } else {
+      coef[k] = std::move(c);
+      coef_bits[k] = prec;
+      coef_ops[k] = ops;
+      log2_abs_coef[k] = log2_abs;
+    }
+    max_coef_bits = std::max(max_coef_bits, prec);
+  }
+
+  // c_k to at least prec bits, and to the full precision of the pass with the recurrence.
+  void EnsureCoefficient(int k, mpfr_prec_t prec, mpfr_prec_t full_prec, int max_terms) {
+    if (recurrence_q == 0) {
+      EnsureDirectCoefficient(k, prec);
+    } else if (k >= static_cast<int>(coef.size()) || coef_prec < full_prec) {
+      // Grow in chunks: the set-up of the loop is paid once per chunk.
+      EnsureCoefficients(std::min(max_terms, k + 16), full_prec);
     }
   }
 
@@ -354,6 +427,7 @@ struct MultiprecisionSeries::Impl {
                       Pass* pass, std::string* why) {
     const double log2_abs_z = std::log2(std::abs(z));
     const mpfr_prec_t needed_coef_prec = prec + kGuardBits;
+    const mpfr_prec_t full_coef_prec = RoundUpToLimbs(static_cast<double>(needed_coef_prec));
     Complex z_mp(prec), power(prec), term(prec);
     mpc_set_d_d(z_mp.get(), z.real(), z.imag(), MPC_RNDNN);  // exact: prec >= 64
     mpc_set_ui(power.get(), 1, MPC_RNDNN);
@@ -368,11 +442,16 @@ struct MultiprecisionSeries::Impl {
         *why = "needs more than " + std::to_string(max_terms) + " terms (limit)";
         return false;
       }
-      if (k >= static_cast<int>(coef.size()) || coef_prec < needed_coef_prec) {
-        // Grow in chunks: each call pays the set-up of the loop only once per chunk.
-        EnsureCoefficients(std::min(max_terms, std::max({k + 1, plan.terms + 16, k + k / 4})),
-                           RoundUpToLimbs(static_cast<double>(needed_coef_prec)));
-      }
+      // A term 2^d below sum |terms| (d from the double estimate, 8 bits to spare) needs
+      // d fewer bits in its coefficient; not near the poles of Gamma (x <= 0.5), where the
+      // double estimate of 1/Gamma may be far off.
+      const double shortfall =
+          est_x[k] > 0.5 ? plan.log2_sum_abs - (est_log2_abs_coef[k] + k * log2_abs_z) - 8.0
+                         : 0.0;
+      const mpfr_prec_t term_coef_prec =
+          std::min(full_coef_prec, RoundUpToLimbs(static_cast<double>(needed_coef_prec) -
+                                                  std::clamp(shortfall, 0.0, 1e9)));
+      EnsureCoefficient(k, term_coef_prec, full_coef_prec, max_terms);
       ExtendEstimates(k + 2);
       if (k > 0) mpc_mul(power.get(), power.get(), z_mp.get(), MPC_RNDNN);
       mpc_mul_fr(term.get(), power.get(), coef[k].get(), MPC_RNDNN);
@@ -382,7 +461,8 @@ struct MultiprecisionSeries::Impl {
       const double a = std::exp2(l - ref);
       running_abs += a;
       round_weight += (k + 1.0) * a + running_abs;
-      coef_weight += coef_ops[k] * a;
+      // ops 2^-bits relative, scaled by 2^-prec: the exponent stays below 2^-guard.
+      coef_weight += coef_ops[k] * std::exp2(l - ref + static_cast<double>(prec - coef_bits[k]));
 
       const double log2_sum = Log2AbsLowerBound(pass->sum.get());
       const bool small = l <= log2_sum - static_cast<double>(prec);
@@ -399,8 +479,7 @@ struct MultiprecisionSeries::Impl {
     pass->terms = k + 1;
     // 1 % covers the (1 + u)^k growth and the double logarithms of the term magnitudes.
     const double log2_round = ref + std::log2(1.01 * round_weight) - static_cast<double>(prec);
-    const double log2_coef =
-        ref + std::log2(1.01 * coef_weight) - static_cast<double>(coef_prec);
+    const double log2_coef = ref + std::log2(1.01 * coef_weight) - static_cast<double>(prec);
     pass->log2_error = Log2Sum(Log2Sum(log2_round, log2_coef), log2_tail + std::log2(1.01));
     return true;
   }
@@ -419,7 +498,7 @@ int MultiprecisionSeries::CachedCoefficients() const {
   return static_cast<int>(impl_->coef.size());
 }
 int MultiprecisionSeries::CachedPrecisionBits() const {
-  return static_cast<int>(impl_->coef_prec);
+  return static_cast<int>(impl_->max_coef_bits);
 }
 
 MultiprecisionSeriesResult MultiprecisionSeries::Evaluate(std::complex<double> z, int max_bits,
@@ -459,13 +538,14 @@ MultiprecisionSeriesResult MultiprecisionSeries::Evaluate(std::complex<double> z
   };
 
   if (z == std::complex<double>(0.0, 0.0)) {
-    impl.EnsureCoefficients(1, RoundUpToLimbs(kTargetBits + kGuardBits));
-    Complex sum(impl.coef_prec);
+    const mpfr_prec_t bits = RoundUpToLimbs(kTargetBits + kGuardBits);
+    impl.EnsureCoefficient(0, bits, bits, max_terms);
+    Complex sum(impl.coef_bits[0]);
     mpc_set_fr(sum.get(), impl.coef[0].get(), MPC_RNDNN);
-    result.precision_bits = static_cast<int>(impl.coef_prec);
+    result.precision_bits = static_cast<int>(impl.coef_bits[0]);
     result.terms = 1;
     return finish(sum.get(), impl.log2_abs_coef[0] + std::log2(impl.coef_ops[0] + 1.0) -
-                                 static_cast<double>(impl.coef_prec));
+                                 static_cast<double>(impl.coef_bits[0]));
   }
 
   Impl::Plan plan;

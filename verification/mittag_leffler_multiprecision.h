@@ -21,7 +21,7 @@ namespace frode::internal {
 
 struct MultiprecisionSeriesResult {
   bool ok = false;               // false: refused (limits, invalid input); message says why
-  std::complex<double> value;    // the multiprecision sum rounded to double (NaN if !ok)
+  std::complex<double> value;    // the sum rounded to double; NaN if refused, Inf on overflow
   double error_estimate = 0.0;   // absolute bound: rounding to double + series error
   int precision_bits = 0;        // working precision of the final pass
   int terms = 0;                 // terms summed in the final pass

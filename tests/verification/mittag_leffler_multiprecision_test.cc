@@ -174,6 +174,23 @@ TEST(MultiprecisionSeries, HigherPrecisionCoefficientsServeLowerPrecision) {
   EXPECT_LE(std::abs(r.value - 0.1353352832366127), 4 * kEps * 0.1353352832366127);
 }
 
+// Without the recurrence each coefficient keeps the precision its term needed so far;
+// a later z that needs more recomputes it. Values must not depend on the history (the
+// sums agree to ~2^-64, so only a near-tie could round to a different double; none here).
+TEST(MultiprecisionSeries, PerCoefficientPrecisionDoesNotDependOnHistory) {
+  const Complex zs[] = {-2.0, -150.0, {30, 40}, -20.0, -220.0, 5.0};
+  MultiprecisionSeries shared(0.9, 1.3, 1.7);
+  ASSERT_FALSE(shared.UsesGammaRecurrence());
+  for (Complex z : zs) {
+    const MultiprecisionSeriesResult reused = shared.Evaluate(z);
+    const MultiprecisionSeriesResult fresh = MultiprecisionSeries(0.9, 1.3, 1.7).Evaluate(z);
+    ASSERT_TRUE(reused.ok && fresh.ok) << reused.message << fresh.message;
+    EXPECT_EQ(reused.value.real(), fresh.value.real()) << z;
+    EXPECT_EQ(reused.value.imag(), fresh.value.imag()) << z;
+    EXPECT_LE(std::abs(reused.value - fresh.value), reused.error_estimate);
+  }
+}
+
 double Microseconds(std::chrono::steady_clock::duration d) {
   return std::chrono::duration<double, std::micro>(d).count();
 }
