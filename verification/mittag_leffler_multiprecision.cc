@@ -493,12 +493,14 @@ MultiprecisionSeries::MultiprecisionSeries(MultiprecisionSeries&&) noexcept = de
 MultiprecisionSeries& MultiprecisionSeries::operator=(MultiprecisionSeries&&) noexcept =
     default;
 
-bool MultiprecisionSeries::UsesGammaRecurrence() const { return impl_->recurrence_q > 0; }
+bool MultiprecisionSeries::UsesGammaRecurrence() const {
+  return impl_ && impl_->recurrence_q > 0;
+}
 int MultiprecisionSeries::CachedCoefficients() const {
-  return static_cast<int>(impl_->coef.size());
+  return impl_ ? static_cast<int>(impl_->coef.size()) : 0;
 }
 int MultiprecisionSeries::CachedPrecisionBits() const {
-  return static_cast<int>(impl_->max_coef_bits);
+  return impl_ ? static_cast<int>(impl_->max_coef_bits) : 0;
 }
 
 MultiprecisionSeriesResult MultiprecisionSeries::Evaluate(std::complex<double> z, int max_bits,
@@ -510,6 +512,7 @@ MultiprecisionSeriesResult MultiprecisionSeries::Evaluate(std::complex<double> z
     result.message = std::move(why);
     return result;
   };
+  if (!impl_) return refuse("moved-from MultiprecisionSeries");
   Impl& impl = *impl_;
   if (!impl.invalid_reason.empty()) return refuse(impl.invalid_reason);
   if (!std::isfinite(z.real()) || !std::isfinite(z.imag())) return refuse("z is not finite");

@@ -30,8 +30,10 @@ struct MultiprecisionSeriesResult {
 };
 
 // One parameter set (alpha, beta, gamma); the coefficients (gamma)_k / (k! Gamma(alpha k +
-// beta)) are cached at the highest precision computed so far, so repeated evaluations pay
+// beta)) are cached at the highest precision computed so far (per coefficient when alpha is
+// not an exact binary fraction, as much as its term needed), so repeated evaluations pay
 // only the summation. Not thread-safe (the cache grows on demand): one object per thread.
+// A moved-from object refuses every evaluation.
 class MultiprecisionSeries {
  public:
   // Invalid parameters (alpha <= 0, gamma <= 0, non-finite) are not an error here: every
@@ -55,7 +57,7 @@ class MultiprecisionSeries {
   // come from Gamma(x + p) = Gamma(x) x (x+1)...(x+p-1) instead of one mpfr_gamma each.
   bool UsesGammaRecurrence() const;
   int CachedCoefficients() const;
-  int CachedPrecisionBits() const;
+  int CachedPrecisionBits() const;  // the highest precision of a cached coefficient
 
  private:
   struct Impl;

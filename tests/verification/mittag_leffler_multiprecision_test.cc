@@ -158,6 +158,7 @@ TEST(MultiprecisionSeries, MovedObjectKeepsItsCache) {
   const MultiprecisionSeriesResult again = moved.Evaluate(z);
   ASSERT_TRUE(first.ok && again.ok);
   EXPECT_EQ(first.value, again.value);
+  EXPECT_FALSE(original.Evaluate(z).ok);  // NOLINT(bugprone-use-after-move): refuses
 }
 
 // Coefficients computed for a deep cancellation serve a later, easier z unchanged.
