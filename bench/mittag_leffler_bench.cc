@@ -83,12 +83,14 @@ std::vector<Arguments> MixedArguments(bool real_z, bool fixed_parameters) {
   return args;
 }
 
-void RunMixed(benchmark::State& state, const std::vector<Arguments>& args) {
+void RunMixed(benchmark::State& state, const std::vector<Arguments>& args,
+              frode::MittagLefflerAccuracy accuracy = frode::MittagLefflerAccuracy::kCertified) {
   std::size_t i = 0;
   int not_ok = 0;
   for (auto _ : state) {
     const Arguments& a = args[i++ & 4095];
-    const frode::MittagLefflerResult r = frode::MittagLefflerWithStatus(a.alpha, a.beta, 1.0, a.z);
+    const frode::MittagLefflerResult r =
+        frode::MittagLefflerWithStatus(a.alpha, a.beta, 1.0, a.z, accuracy);
     not_ok += !r.ok();
     benchmark::DoNotOptimize(r.value);
   }
@@ -101,8 +103,19 @@ void BM_MixedReal(benchmark::State& state) { RunMixed(state, MixedArguments(true
 void BM_MixedComplexFixedParameters(benchmark::State& state) {
   RunMixed(state, MixedArguments(false, true));
 }
+// The same arguments without the multiprecision fallback (MittagLefflerAccuracy::
+// kDoublePrecision): what the certified figures pay for the ~1% of arguments whose
+// double-precision estimate exceeds 1e-13.
+void BM_MixedComplexDoublePrecision(benchmark::State& state) {
+  RunMixed(state, MixedArguments(false, false), frode::MittagLefflerAccuracy::kDoublePrecision);
+}
+void BM_MixedRealDoublePrecision(benchmark::State& state) {
+  RunMixed(state, MixedArguments(true, false), frode::MittagLefflerAccuracy::kDoublePrecision);
+}
 BENCHMARK(BM_MixedComplex);
 BENCHMARK(BM_MixedReal);
+BENCHMARK(BM_MixedComplexDoublePrecision);
+BENCHMARK(BM_MixedRealDoublePrecision);
 BENCHMARK(BM_MixedComplexFixedParameters);
 
 // Derivative and matrix function, for scale.

@@ -323,7 +323,9 @@ struct MittagLefflerEvaluator::Impl {
   std::vector<double> asymptotic_coefficients;  // (gamma)_k / (k! Gamma(beta - alpha(gamma + k)))
   bool asymptotic_complete = false;
 
-  // Created on the first value the double algorithms cannot certify.
+  // MittagLefflerAccuracy::kCertified: the multiprecision fallback is allowed. Created
+  // on the first value the double algorithms cannot certify.
+  bool certified = true;
   std::unique_ptr<internal::MultiprecisionSeries> multiprecision;
 
   std::unordered_map<std::uint64_t, Contour> contours;
@@ -1096,7 +1098,7 @@ struct MittagLefflerEvaluator::Impl {
       }
       if (!done) result = Laplace(z);
     }
-    if (result.status != MittagLefflerStatus::kOverflow &&
+    if (certified && result.status != MittagLefflerStatus::kOverflow &&
         !(result.error_estimate <= kMultiprecisionTrigger * std::abs(result.value))) {
       MultiprecisionFallback(z, &result);
     }
@@ -1125,11 +1127,13 @@ struct MittagLefflerEvaluator::Impl {
   }
 };
 
-MittagLefflerEvaluator::MittagLefflerEvaluator(double alpha, double beta, double gamma)
-    : alpha_(alpha), beta_(beta), gamma_(gamma) {
+MittagLefflerEvaluator::MittagLefflerEvaluator(double alpha, double beta, double gamma,
+                                               MittagLefflerAccuracy accuracy)
+    : alpha_(alpha), beta_(beta), gamma_(gamma), accuracy_(accuracy) {
   if (alpha > 0.0 && std::isfinite(alpha) && std::isfinite(beta) && gamma > 0.0 &&
       std::isfinite(gamma)) {
     impl_ = std::make_unique<Impl>(alpha, beta, gamma);
+    impl_->certified = accuracy == MittagLefflerAccuracy::kCertified;
   }
 }
 MittagLefflerEvaluator::~MittagLefflerEvaluator() = default;
@@ -1173,27 +1177,38 @@ namespace {
 
 // A few evaluators per thread, most recently used first, so that repeated free-function
 // calls with the same parameters reuse coefficient tables and contours.
-MittagLefflerEvaluator& CachedEvaluator(double alpha, double beta, double gamma) {
+MittagLefflerEvaluator& CachedEvaluator(double alpha, double beta, double gamma,
+                                        MittagLefflerAccuracy accuracy) {
   constexpr std::size_t kSlots = 4;
   thread_local std::vector<MittagLefflerEvaluator> slots;
   for (std::size_t i = 0; i < slots.size(); ++i) {
     MittagLefflerEvaluator& e = slots[i];
     // Bitwise comparison: NaN parameters never match and build a fresh (invalid) one.
-    if (e.alpha() == alpha && e.beta() == beta && e.gamma() == gamma) {
+    if (e.alpha() == alpha && e.beta() == beta && e.gamma() == gamma &&
+        e.accuracy() == accuracy) {
       if (i > 0) std::rotate(slots.begin(), slots.begin() + i, slots.begin() + i + 1);
       return slots.front();
     }
   }
   if (slots.size() >= kSlots) slots.pop_back();
-  slots.insert(slots.begin(), MittagLefflerEvaluator(alpha, beta, gamma));
+  slots.insert(slots.begin(), MittagLefflerEvaluator(alpha, beta, gamma, accuracy));
   return slots.front();
 }
 
 }  // namespace
 
+const char* ToString(MittagLefflerAccuracy accuracy) {
+  switch (accuracy) {
+    case MittagLefflerAccuracy::kCertified: return "certified";
+    case MittagLefflerAccuracy::kDoublePrecision: return "double_precision";
+  }
+  return "unknown";
+}
+
 MittagLefflerResult MittagLefflerWithStatus(double alpha, double beta, double gamma,
-                                            std::complex<double> z) {
-  return CachedEvaluator(alpha, beta, gamma).Evaluate(z);
+                                            std::complex<double> z,
+                                            MittagLefflerAccuracy accuracy) {
+  return CachedEvaluator(alpha, beta, gamma, accuracy).Evaluate(z);
 }
 
 std::complex<double> MittagLeffler(double alpha, double beta, double gamma,
@@ -1206,7 +1221,8 @@ double MittagLeffler(double alpha, double beta, double z) {
 }
 
 MittagLefflerResult MittagLefflerDerivativeWithStatus(int k, double alpha, double beta,
-                                                      std::complex<double> z) {
+                                                      std::complex<double> z,
+                                                      MittagLefflerAccuracy accuracy) {
   if (k < 0) {
     MittagLefflerResult result;
     result.value = {kNaN, kNaN};
@@ -1216,7 +1232,8 @@ MittagLefflerResult MittagLefflerDerivativeWithStatus(int k, double alpha, doubl
     return result;
   }
   // E^{(k)}_{alpha,beta}(z) = k! E^{k+1}_{alpha, alpha k + beta}(z).
-  MittagLefflerResult result = MittagLefflerWithStatus(alpha, alpha * k + beta, k + 1.0, z);
+  MittagLefflerResult result =
+      MittagLefflerWithStatus(alpha, alpha * k + beta, k + 1.0, z, accuracy);
   double factorial = 1.0;
   for (int i = 2; i <= k; ++i) factorial *= i;
   if (result.status != MittagLefflerStatus::kOverflow) {

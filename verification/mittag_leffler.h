@@ -91,9 +91,28 @@ struct MittagLefflerResult {
   bool ok() const { return status == MittagLefflerStatus::kOk; }
 };
 
+// How far an evaluation goes to make its value accurate.
+enum class MittagLefflerAccuracy {
+  // The default. Where the double-precision result's own error estimate exceeds
+  // 1e-13 |E| and |z|^{1/alpha} <= 400, the multiprecision series replaces it, so the
+  // relative error stays below 1e-13 (in the growth sector: the conditioning,
+  // a few eps |z|^{1/alpha}/alpha). Costs 0.1-3 ms on the first such argument of a
+  // parameter set and 10-250 us on later ones; docs/mittag-leffler.md has the figures.
+  kCertified,
+  // Double-precision algorithms only (contours, expansions, extended-precision poles):
+  // the same values wherever they are certifiable, and on the hard arguments (about 1%
+  // of random ones: near-cancellation, zeros of oscillating E, branch points of
+  // non-integer gamma) a value whose error_estimate says how far it may be off, flagged
+  // kReducedAccuracy above 1e-10 |E|.
+  kDoublePrecision,
+};
+// "certified", "double_precision".
+const char* ToString(MittagLefflerAccuracy accuracy);
+
 // E^gamma_{alpha,beta}(z) with a status.
-MittagLefflerResult MittagLefflerWithStatus(double alpha, double beta, double gamma,
-                                            std::complex<double> z);
+MittagLefflerResult MittagLefflerWithStatus(
+    double alpha, double beta, double gamma, std::complex<double> z,
+    MittagLefflerAccuracy accuracy = MittagLefflerAccuracy::kCertified);
 
 // d^k/dz^k E_{alpha,beta}(z) for k = 0, 1, 2 (any k >= 0 is accepted), through
 // E^{(k)}_{alpha,beta}(z) = k! E^{k+1}_{alpha, alpha k + beta}(z): the contour integral
@@ -102,8 +121,9 @@ MittagLefflerResult MittagLefflerWithStatus(double alpha, double beta, double ga
 std::complex<double> MittagLefflerDerivative(int k, double alpha, double beta,
                                              std::complex<double> z);
 double MittagLefflerDerivative(int k, double alpha, double beta, double z);
-MittagLefflerResult MittagLefflerDerivativeWithStatus(int k, double alpha, double beta,
-                                                      std::complex<double> z);
+MittagLefflerResult MittagLefflerDerivativeWithStatus(
+    int k, double alpha, double beta, std::complex<double> z,
+    MittagLefflerAccuracy accuracy = MittagLefflerAccuracy::kCertified);
 
 // Evaluates E^gamma_{alpha,beta} for many z at fixed (alpha, beta, gamma), as on the time
 // grid of an exact solution E_alpha(lambda t^alpha). It keeps what does not depend on z:
@@ -118,7 +138,8 @@ MittagLefflerResult MittagLefflerDerivativeWithStatus(int k, double alpha, doubl
 // calls with the same parameters are fast too.
 class MittagLefflerEvaluator {
  public:
-  MittagLefflerEvaluator(double alpha, double beta, double gamma = 1.0);
+  MittagLefflerEvaluator(double alpha, double beta, double gamma = 1.0,
+                         MittagLefflerAccuracy accuracy = MittagLefflerAccuracy::kCertified);
   ~MittagLefflerEvaluator();
   MittagLefflerEvaluator(MittagLefflerEvaluator&&) noexcept;
   MittagLefflerEvaluator& operator=(MittagLefflerEvaluator&&) noexcept;
@@ -126,6 +147,7 @@ class MittagLefflerEvaluator {
   double alpha() const { return alpha_; }
   double beta() const { return beta_; }
   double gamma() const { return gamma_; }
+  MittagLefflerAccuracy accuracy() const { return accuracy_; }
 
   MittagLefflerResult Evaluate(std::complex<double> z);
   // Real z (only meaningful as a real function for gamma = 1 or real results in
@@ -142,6 +164,7 @@ class MittagLefflerEvaluator {
   double alpha_;
   double beta_;
   double gamma_;
+  MittagLefflerAccuracy accuracy_;
   std::unique_ptr<Impl> impl_;
 };
 

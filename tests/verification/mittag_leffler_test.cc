@@ -9,9 +9,9 @@
 //  * in the growth sector |arg z| < alpha pi / 2 the function's own condition number
 //    kappa ~ |z|^{1/alpha} / alpha bounds what any double evaluation can reach: there the
 //    tolerance is max(1e-13, 8 eps kappa);
-//  * a value flagged kReducedAccuracy is exempt from the 1e-13 bound, but its error
-//    estimate must then bound the true error, and only the non-integer gamma Prabhakar
-//    rows may be flagged at all (see docs/mittag-leffler.md, "Limits").
+//  * no row may be flagged kReducedAccuracy or withheld (kInaccurate): where the double-
+//    precision algorithms cannot certify 1e-13 the multiprecision series takes over; without
+//    it (MittagLefflerAccuracy::kDoublePrecision) each miss must be covered by its estimate.
 #include <cmath>
 #include <complex>
 #include <cstdlib>
@@ -97,9 +97,21 @@ std::string RegionOf(const ReferenceRow& r) {
   return what + " | " + where;
 }
 
-MittagLefflerResult Evaluate(const ReferenceRow& r) {
-  if (r.kind == "E") return MittagLefflerWithStatus(r.alpha, r.beta, r.gamma, r.z);
-  return MittagLefflerDerivativeWithStatus(r.kind == "d1" ? 1 : 2, r.alpha, r.beta, r.z);
+MittagLefflerResult Evaluate(const ReferenceRow& r,
+                             MittagLefflerAccuracy accuracy = MittagLefflerAccuracy::kCertified) {
+  if (r.kind == "E") return MittagLefflerWithStatus(r.alpha, r.beta, r.gamma, r.z, accuracy);
+  return MittagLefflerDerivativeWithStatus(r.kind == "d1" ? 1 : 2, r.alpha, r.beta, r.z,
+                                           accuracy);
+}
+
+// The tolerance of one row (see the file comment), for |E| >= 1e-10.
+double Tolerance(const ReferenceRow& r) {
+  double tolerance = 1e-13;
+  if (InGrowthSector(r.alpha, r.z)) {
+    const double kappa = std::pow(std::abs(r.z), 1.0 / r.alpha) / r.alpha;
+    tolerance = std::max(tolerance, 8.0 * kEps * kappa);
+  }
+  return tolerance;
 }
 
 TEST(MittagLefflerReference, HasEnoughCertifiedRows) {
@@ -136,7 +148,7 @@ TEST(MittagLefflerReference, AccuracyAcrossTheDomain) {
     errors << "kind,alpha,beta,gamma,re_z,im_z,abs_z,arg_z,rel_error,abs_error,method,status\n";
     errors.precision(17);
   }
-  int failures = 0, above_target = 0, withheld = 0;
+  int failures = 0, above_target = 0, withheld = 0, reduced = 0;
   for (const auto& r : Reference()) {
     const MittagLefflerResult got = Evaluate(r);
     const std::string region = RegionOf(r);
@@ -162,26 +174,12 @@ TEST(MittagLefflerReference, AccuracyAcrossTheDomain) {
              << std::arg(r.z) << "," << rel_err << "," << abs_err << ","
              << ToString(got.method) << "," << ToString(got.status) << "\n";
     }
-    if (got.status == MittagLefflerStatus::kInaccurate) {
-      // Withheld: only where kReducedAccuracy is allowed, as NaN, and only when the error
-      // estimate really leaves no digit (it is at most ~100x pessimistic, so a withheld
-      // value would have been off by at least 1e-4 relative).
-      ++w.withheld;
-      ++withheld;
-      EXPECT_TRUE(r.kind == "E" && r.gamma != std::floor(r.gamma)) << label << " " << got.message;
-      EXPECT_TRUE(std::isnan(got.value.real()) && std::isnan(got.value.imag())) << label;
-      EXPECT_GT(got.error_estimate, 1e-4 * mag) << label << " " << got.message;
-      continue;
-    }
-    if (got.status == MittagLefflerStatus::kReducedAccuracy) {
-      ++w.reduced;
-      // Honest reporting: only where documented, and the estimate covers the error.
-      // Allowed for non-integer gamma, and where the conditioning eps |z|^{1/alpha}/alpha
-      // itself exceeds the reporting threshold (residues on the Stokes lines).
-      const double kappa = std::pow(std::abs(r.z), 1.0 / r.alpha) / r.alpha;
-      EXPECT_TRUE((r.kind == "E" && r.gamma != std::floor(r.gamma)) || kEps * kappa > 1e-11)
-          << label << " " << got.message;
-      EXPECT_LE(abs_err, 10.0 * got.error_estimate) << label;
+    if (got.status == MittagLefflerStatus::kInaccurate ||
+        got.status == MittagLefflerStatus::kReducedAccuracy) {
+      const bool is_withheld = got.status == MittagLefflerStatus::kInaccurate;
+      ++(is_withheld ? w.withheld : w.reduced);
+      ++(is_withheld ? withheld : reduced);
+      ADD_FAILURE() << label << " " << ToString(got.status) << ": " << got.message;
       continue;
     }
     if (mag < 1e-10) {
@@ -193,28 +191,15 @@ TEST(MittagLefflerReference, AccuracyAcrossTheDomain) {
       }
       continue;
     }
-    double tolerance = 1e-13;
-    if (InGrowthSector(r.alpha, r.z)) {
-      const double kappa = std::pow(std::abs(r.z), 1.0 / r.alpha) / r.alpha;
-      tolerance = std::max(tolerance, 8.0 * kEps * kappa);
-    }
+    const double tolerance = Tolerance(r);
     if (rel_err / tolerance > w.rel) {
       w.rel = rel_err / tolerance;
       w.where = label;
     }
     if (!(rel_err <= tolerance)) {
-      // Known shortfall (docs/mittag-leffler.md, "Limits"): about 1% of the rows miss the
-      // issue's 1e-13 by up to two digits (Laplace inversion with near-cancelling terms).
-      // They are listed, counted and bounded so that any regression fails.
       ++above_target;
-      std::cout << "above 1e-13 target: " << label << " rel error " << rel_err << " method "
-                << ToString(got.method) << "\n";
-      if (!(rel_err <= 100.0 * tolerance)) {
-        ++failures;
-        ADD_FAILURE() << label << " E=" << r.value << " got " << got.value << " rel error "
-                      << rel_err << " > " << 100.0 * tolerance << " method "
-                      << ToString(got.method);
-      }
+      ADD_FAILURE() << label << " E=" << r.value << " got " << got.value << " rel error "
+                    << rel_err << " > " << tolerance << " method " << ToString(got.method);
     }
   }
   // The table of docs/mittag-leffler.md: worst error as a fraction of the tolerance.
@@ -226,9 +211,38 @@ TEST(MittagLefflerReference, AccuracyAcrossTheDomain) {
   }
   std::cout << summary.str();
   EXPECT_EQ(failures, 0);
-  EXPECT_LE(above_target, 25) << "rows above the 1e-13 target";
-  // 40 of the 269 non-integer gamma Prabhakar rows are withheld today (docs/mittag-leffler.md).
-  EXPECT_LE(withheld, 45) << "values withheld as kInaccurate";
+  EXPECT_EQ(above_target, 0) << "rows above the 1e-13 target";
+  // The multiprecision fallback leaves no row to withhold or to flag.
+  EXPECT_EQ(withheld, 0) << "values withheld as kInaccurate";
+  EXPECT_EQ(reduced, 0) << "values flagged kReducedAccuracy";
+}
+
+// Without the multiprecision fallback the double-precision algorithms miss 1e-13 on some
+// rows, but their error estimates must say so: every value is within its tolerance or
+// within its own estimate (which, above 1e-13 |E|, is what makes the certified mode fall
+// back). The count is printed for docs/mittag-leffler.md.
+TEST(MittagLefflerReference, DoublePrecisionEstimatesCoverTheirErrors) {
+  int above_target = 0, rows = 0, withheld = 0;
+  for (const auto& r : Reference()) {
+    if (r.overflow) continue;
+    const MittagLefflerResult got = Evaluate(r, MittagLefflerAccuracy::kDoublePrecision);
+    ++rows;
+    if (got.status == MittagLefflerStatus::kInaccurate) {
+      ++withheld;
+      continue;
+    }
+    const double abs_err = std::abs(got.value - r.value);
+    const double mag = std::abs(r.value);
+    const bool within = mag < 1e-10 ? abs_err <= 1e-23 : abs_err <= Tolerance(r) * mag;
+    if (within) continue;
+    ++above_target;
+    EXPECT_LE(abs_err, got.error_estimate)
+        << r.kind << " alpha=" << r.alpha << " beta=" << r.beta << " gamma=" << r.gamma
+        << " z=" << r.z << " rel error " << abs_err / mag << " estimate "
+        << got.error_estimate / mag << " method " << ToString(got.method);
+  }
+  std::cout << "double precision only: " << above_target << " of " << rows
+            << " rows above target, " << withheld << " withheld\n";
 }
 
 // ---- Closed forms and identities ----------------------------------------------------
