@@ -5,6 +5,9 @@
 //   frode ml --derivative K     the K-th z-derivative of E_{alpha,beta} (gamma must be 1;
 //                               the line may also omit gamma: "alpha beta re_z im_z")
 //   frode ml --alpha A --beta B [--gamma G] --z RE[,IM]   one value, for humans
+//   --accuracy certified|double   certified (default): the multiprecision series wherever
+//                               the double-precision estimate exceeds 1e-13 |E|; double:
+//                               double-precision algorithms only, faster on hard arguments
 //
 // Batch mode: blank lines and lines starting with '#' are skipped. A malformed line (wrong
 // field count, a field that is not a number, alpha <= 0, gamma <= 0) stops the run with
@@ -35,6 +38,12 @@ struct MlArgs {
   bool derivative_given = false;
   double alpha = 0.0, beta = 1.0, gamma = 1.0;
   std::string z;
+  std::string accuracy_name = "certified";
+
+  MittagLefflerAccuracy accuracy() const {
+    return accuracy_name == "double" ? MittagLefflerAccuracy::kDoublePrecision
+                                     : MittagLefflerAccuracy::kCertified;
+  }
 };
 
 int Error(const std::string& message, int code) {
@@ -63,10 +72,12 @@ std::string FormatNumber(double x) {
   return buf;
 }
 
-MittagLefflerResult Compute(int derivative, double alpha, double beta, double gamma,
+MittagLefflerResult Compute(const MlArgs& a, double alpha, double beta, double gamma,
                             std::complex<double> z) {
-  if (derivative > 0) return MittagLefflerDerivativeWithStatus(derivative, alpha, beta, z);
-  return MittagLefflerWithStatus(alpha, beta, gamma, z);
+  if (a.derivative > 0) {
+    return MittagLefflerDerivativeWithStatus(a.derivative, alpha, beta, z, a.accuracy());
+  }
+  return MittagLefflerWithStatus(alpha, beta, gamma, z, a.accuracy());
 }
 
 // Checks what the evaluator would reject, so that it is reported as a bad line.
@@ -113,7 +124,7 @@ int RunBatch(const MlArgs& a) {
     if (const std::string e = ParameterError(alpha, gamma); !e.empty()) {
       return Error(where + e, kExitUsage);
     }
-    const MittagLefflerResult r = Compute(a.derivative, alpha, beta, gamma, z);
+    const MittagLefflerResult r = Compute(a, alpha, beta, gamma, z);
     std::printf("%s %s\n", FormatNumber(r.value.real()).c_str(),
                 FormatNumber(r.value.imag()).c_str());
     if (!r.ok()) {
@@ -140,7 +151,7 @@ int RunHuman(const MlArgs& a) {
     return Error(e, kExitUsage);
   }
   const std::complex<double> z(re, im);
-  const MittagLefflerResult r = Compute(a.derivative, a.alpha, a.beta, a.gamma, z);
+  const MittagLefflerResult r = Compute(a, a.alpha, a.beta, a.gamma, z);
   std::ostringstream name;
   name.precision(17);
   if (a.derivative > 0) name << "d^" << a.derivative << "/dz^" << a.derivative << " ";
@@ -180,6 +191,12 @@ CommandAction SetupMl(CLI::App& app) {
   auto* gamma = sub->add_option("--gamma", args->gamma, "gamma > 0 (one-value form)")
                     ->capture_default_str();
   auto* z = sub->add_option("--z", args->z, "RE or RE,IM (one-value form)");
+  sub->add_option("--accuracy", args->accuracy_name,
+                  "certified: multiprecision series where the double-precision estimate "
+                  "exceeds 1e-13 |E|; double: double precision only (faster on hard "
+                  "arguments)")
+      ->check(CLI::IsMember({"certified", "double"}))
+      ->capture_default_str();
   alpha->needs(z);
   z->needs(alpha);
   beta->needs(alpha);

@@ -129,5 +129,20 @@ TEST(MlCli, HumanForm) {
   EXPECT_NE(RunFrode("ml --alpha 1").exit_code, 0);
 }
 
+// E^{0.5}_{1,1}(50 e^{3 i pi / 4}): its branch point keeps every contour to its left, so
+// the double-precision estimate (3e-11 |E|) cannot certify 1e-13 and the default falls back
+// to the multiprecision series; --accuracy double keeps the contour value.
+TEST(MlCli, AccuracyPolicy) {
+  const std::string value = " --alpha 1 --gamma 0.5 --z -35.355339059327378,35.355339059327378";
+  const auto certified = RunFrode("ml" + value);
+  ASSERT_EQ(certified.exit_code, 0) << certified.err;
+  EXPECT_NE(certified.out.find("method multiprecision_series, status ok"), std::string::npos)
+      << certified.out;
+  const auto fast = RunFrode("ml --accuracy double" + value);
+  ASSERT_EQ(fast.exit_code, 0) << fast.err;
+  EXPECT_NE(fast.out.find("method laplace, status ok"), std::string::npos) << fast.out;
+  EXPECT_NE(RunFrode("ml --accuracy fast" + value).exit_code, 0);
+}
+
 }  // namespace
 }  // namespace frode::testing
