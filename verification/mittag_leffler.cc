@@ -750,24 +750,28 @@ struct MittagLefflerEvaluator::Impl {
     return region;
   }
 
-  // Chooses the admissible region with the fewest nodes (Garrappa 2015, Sec. 4): the
-  // region must start left of the round-off threshold exp(phi) eps < tolerance and be
-  // non-empty; if every choice needs more than kMaxHalfNodes nodes the tolerance is
-  // relaxed by 10. For non-integer gamma the singularities are branch points, not poles,
-  // so only the region right of all of them is valid (no residues to add).
+  // Region j if it is admissible (it starts left of the round-off threshold, is not empty,
+  // and has usable parameters). For non-integer gamma the singularities are branch points,
+  // so only the region right of all of them (j = poles.size()) qualifies.
+  bool AdmissibleRegion(std::size_t j, int relax, double log_tolerance, Region* region) {
+    if (!integer_gamma && j < poles.size()) return false;
+    const double left = j == 0 ? 0.0 : poles[j - 1].phi;
+    const double right = j == poles.size() ? kInf : poles[j].phi;
+    if (!(left < log_tolerance - kLogEps) || !(left < right)) return false;
+    *region = RegionParameters(j, relax, log_tolerance, false);
+    return region->parameters.usable();
+  }
+
+  // Chooses the admissible region with the fewest nodes (Garrappa 2015, Sec. 4); if every
+  // choice needs more than kMaxHalfNodes nodes the tolerance is relaxed by 10.
   bool ChooseRegion(Region* chosen) {
-    const std::size_t first = integer_gamma ? 0 : poles.size();
     for (int relax = 0; relax <= 6; ++relax) {
       const double log_tolerance = kLogTolerance + relax * std::log(10.0);
-      const double threshold = log_tolerance - kLogEps;
       bool found = false;
       Region best;
-      for (std::size_t j = first; j <= poles.size(); ++j) {
-        const double left = j == 0 ? 0.0 : poles[j - 1].phi;
-        const double right = j == poles.size() ? kInf : poles[j].phi;
-        if (!(left < threshold) || !(left < right)) continue;
-        Region region = RegionParameters(j, relax, log_tolerance, false);
-        if (!region.parameters.usable()) continue;
+      for (std::size_t j = 0; j <= poles.size(); ++j) {
+        Region region;
+        if (!AdmissibleRegion(j, relax, log_tolerance, &region)) continue;
         if (!found || region.parameters.n < best.parameters.n) {
           best = region;
           found = true;
@@ -957,14 +961,13 @@ struct MittagLefflerEvaluator::Impl {
     // contour part and the residues: E_{a,a}(z) = O(z^-2) near the negative axis, where
     // a pole left of the contour contributes O(1). Another admissible region, right of
     // that pole, integrates the small value directly; its estimate decides.
-    const std::size_t first = integer_gamma ? 0 : poles.size();
-    for (std::size_t j = first; j <= poles.size(); ++j) {
-      if (j == region.first_pole_right) continue;
-      const double left = j == 0 ? 0.0 : poles[j - 1].phi;
-      const double right = j == poles.size() ? kInf : poles[j].phi;
-      if (!(left < kLogTolerance - kLogEps) || !(left < right)) continue;
-      const Region other = RegionParameters(j, 0, kLogTolerance, false);
-      if (!other.parameters.usable() || other.parameters.n > 4 * kMaxHalfNodes) continue;
+    for (std::size_t j = 0; j <= poles.size(); ++j) {
+      Region other;
+      if (j == region.first_pole_right ||
+          !AdmissibleRegion(j, 0, kLogTolerance, &other) ||
+          other.parameters.n > 4 * kMaxHalfNodes) {
+        continue;
+      }
       MittagLefflerResult candidate = LaplaceInRegion(z, other);
       if (candidate.error_estimate < result.error_estimate) result = candidate;
     }
