@@ -272,6 +272,19 @@ TEST(MittagLeffler, ClosedForms) {
   }
 }
 
+// E_2(-x) = cos(sqrt x) near its zeros: the two residues e^{+-i sqrt x} / 2 cancel, and a
+// double pole location (error eps sqrt x) would leave a relative error of eps sqrt x / |E|
+// (3e-13 at x = 200, |E| = 5e-3). The poles are located in extended precision there; the
+// reference is cos(sqrt x) in long double.
+TEST(MittagLeffler, ResiduesThatCancelKeepRelativeAccuracy) {
+  for (double x : {200.0, 1088.0, 9792.6}) {  // |E| = 5.0e-3, 1.9e-3, 2.6e-3
+    const long double reference = cosl(sqrtl(static_cast<long double>(x)));
+    const double expected = static_cast<double>(reference);
+    EXPECT_LE(std::abs(MittagLeffler(2.0, 1.0, -x) - expected), 4.0 * kEps * std::abs(expected))
+        << x << " cos(sqrt x) = " << expected;
+  }
+}
+
 TEST(MittagLeffler, PrabhakarSeriesIsRightBeyondItsFirstBlockOfCoefficients) {
   // d/dz E_{a,b}(z) = E^2_{a,a+b}(z) = (E_{a,b-1}(z) - (b-1) E_{a,b}(z)) / (a z): the left
   // side is a gamma = 2 series, the right one gamma = 1 series. Small alpha and |z| near 1
