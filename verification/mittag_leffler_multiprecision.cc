@@ -140,18 +140,286 @@ void ExactAffine(double a, std::int64_t k, double b, Real& out) {
   mpfr_add_d(out.get(), out.get(), b, MPFR_RNDN);
 }
 
+
+// ---- 1/Gamma(x) by Stirling's series with MPFR arithmetic only ---------------------------
+// mpfr_gamma costs 9-18 us at 128-320 bits, ~ 300-600 multiplications; this evaluation
+// needs a table logarithm (TableLog), one mpfr_exp and ~ 20-60 multiplications (plus one per
+// unit of the upward shift), ~3x less. With y = x + n >= Y (n >= 0 integer),
+//   1/Gamma(x) = x (x+1) ... (x+n-1) exp(-L),
+//   L = (y - 1/2) ln y - y + ln(2 pi) / 2 + sum_{j=1}^{m} b_j y^{1-2j}, b_j = B_2j / (2j (2j-1)),
+// and for real y > 0 the remainder of the truncated Stirling sum has at most the modulus of
+// the first omitted term (DLMF 5.11.ii). Error bound (u_w = 2^-w, every MPFR operation
+// correctly rounded): the n - 1 products and the conversion of x are <= (n + 1) u_w
+// relative (each factor x + i is exact); L is summed at precision wl with every
+// intermediate at most M = |(y - 1/2) ln y| + y + 2 in modulus, so its absolute error is
+// <= (8 M + 3 m + 8) 2^-wl + |y - 1/2| (error of ln y) + (first omitted term); exp(-L) adds u_w relative and turns
+// the absolute error e_L of L into a relative error e^{e_L} - 1 <= 1.01 e_L.
+
+// b_j = B_2j / (2j (2j-1)) = (-1)^{j+1} 2 (2j)! zeta(2j) / ((2 pi)^{2j} 2j (2j-1)) at the
+// precision of the table, relative error <= (2j + 8) 2^-prec; one table per thread (the
+// cache is shared by every series object of the thread), grown on demand.
+struct StirlingTable {
+  mpfr_prec_t prec = 0;
+  std::vector<Real> b;            // b[j - 1] = b_j
+  std::vector<double> log2_abs_b;
+  Real half_log_2pi{64};          // ln(2 pi) / 2, 1 rounding after 3 correctly rounded ops
+};
+
+StirlingTable& Stirling(mpfr_prec_t prec, int terms) {
+  thread_local StirlingTable table;
+  if (prec > table.prec) {
+    table.prec = prec;
+    table.b.clear();
+    table.log2_abs_b.clear();
+    mpfr_set_prec(table.half_log_2pi.get(), prec);
+    Real two_pi(prec + 16);
+    mpfr_const_pi(two_pi.get(), MPFR_RNDN);
+    mpfr_mul_2ui(two_pi.get(), two_pi.get(), 1, MPFR_RNDN);
+    mpfr_log(table.half_log_2pi.get(), two_pi.get(), MPFR_RNDN);
+    mpfr_div_2ui(table.half_log_2pi.get(), table.half_log_2pi.get(), 1, MPFR_RNDN);
+  }
+  const mpfr_prec_t p = table.prec;
+  while (static_cast<int>(table.b.size()) < terms) {
+    const unsigned long j = table.b.size() + 1;
+    Real v(p), t(p);
+    mpfr_zeta_ui(v.get(), 2 * j, MPFR_RNDN);
+    mpfr_fac_ui(t.get(), 2 * j, MPFR_RNDN);
+    mpfr_mul(v.get(), v.get(), t.get(), MPFR_RNDN);
+    mpfr_const_pi(t.get(), MPFR_RNDN);
+    mpfr_mul_2ui(t.get(), t.get(), 1, MPFR_RNDN);
+    mpfr_pow_ui(t.get(), t.get(), 2 * j, MPFR_RNDN);
+    mpfr_div(v.get(), v.get(), t.get(), MPFR_RNDN);
+    mpfr_mul_2ui(v.get(), v.get(), 1, MPFR_RNDN);
+    mpfr_div_ui(v.get(), v.get(), 2 * j * (2 * j - 1), MPFR_RNDN);
+    if (j % 2 == 0) mpfr_neg(v.get(), v.get(), MPFR_RNDN);
+    table.log2_abs_b.push_back(Log2Abs(v.get()));
+    table.b.push_back(std::move(v));
+  }
+  return table;
+}
+
+// ln y for y > 0 without mpfr_log (an AGM, ~ 3-4 us at 256-384 bits): y = 2^e f with
+// f in [1, 2), c = 1 + i/256 the nearest table point, u = (f - c) / (f + c) (|u| <= 2^-10)
+// and ln f = ln c + 2 atanh u = ln c + 2 u sum_i u^{2i} / (2i + 1), Horner in u^2.
+// Error (u_w = 2^-wl at the precision wl of out, table at >= wl + 16 bits): u carries <= 3.1
+// u_w relative (f - c, f + c and the quotient round once each), the Horner sum <= 4 u_w
+// (its terms after the first are below 2^-20), the truncation < 2^-(wl + 4) relative to
+// 2u; e ln 2 <= 1.1 |e ln 2| u_w; the two additions <= (|ln y| + 1) u_w each. So the
+// absolute error of ln y is <= (3.2 |ln y| + 3) 2^-wl (ln c <= ln 2, |2u| <= 2^-9).
+struct LogTable {
+  mpfr_prec_t prec = 0;
+  std::vector<Real> log_c;     // ln(1 + i/256), i = 0..256
+  std::vector<Real> inv_odd;   // 1 / (2i + 1)
+  Real log2{64};
+};
+
+LogTable& Logs(mpfr_prec_t prec) {
+  thread_local LogTable table;
+  if (prec > table.prec) {
+    table.prec = prec;
+    table.log_c.clear();
+    table.inv_odd.clear();
+    Real c(64);
+    for (int i = 0; i <= 256; ++i) {
+      mpfr_set_ui(c.get(), 256 + i, MPFR_RNDN);
+      mpfr_div_2ui(c.get(), c.get(), 8, MPFR_RNDN);  // exact
+      Real v(prec);
+      mpfr_log(v.get(), c.get(), MPFR_RNDN);
+      table.log_c.push_back(std::move(v));
+    }
+    for (int i = 0; i < 64; ++i) {
+      Real v(prec);
+      mpfr_set_ui(v.get(), 1, MPFR_RNDN);
+      mpfr_div_ui(v.get(), v.get(), static_cast<unsigned long>(2 * i + 1), MPFR_RNDN);
+      table.inv_odd.push_back(std::move(v));
+    }
+    mpfr_set_prec(table.log2.get(), prec);
+    mpfr_const_log2(table.log2.get(), MPFR_RNDN);
+  }
+  return table;
+}
+
+// Scratch variables of TableLog and ReciprocalGammaStirling, one set per thread: an
+// mpfr_init2 / mpfr_clear pair per variable and call cost ~ 15 % of the evaluation.
+struct Scratch {
+  Real f{64}, c{64}, num{64}, den{64}, u{64}, u2{64}, series{64};
+  Real y{64}, factor{64}, product{64}, log_y{64}, l{64}, t{64}, s{64}, e{64};
+  std::vector<Real> t_at;
+};
+
+Scratch& GetScratch() {
+  thread_local Scratch scratch;
+  return scratch;
+}
+
+// out = ln y at out's precision; false if y <= 0 or the series would need > 64 terms.
+bool TableLog(mpfr_srcptr y, mpfr_ptr out, double* absolute_error) {
+  if (!mpfr_regular_p(y) || mpfr_sgn(y) <= 0) return false;
+  const mpfr_prec_t wl = mpfr_get_prec(out);
+  const int terms = static_cast<int>(wl / 20) + 2;  // u^{2 terms} < 2^-(20 terms) < 2^-(wl+4)
+  if (terms > 64) return false;
+  LogTable& table = Logs(std::max<mpfr_prec_t>(wl + 16, 384));
+  const long e = mpfr_get_exp(y) - 1;  // y = 2^e f, f in [1, 2)
+  Scratch& sc = GetScratch();
+  Real &f = sc.f, &c = sc.c, &num = sc.num, &den = sc.den, &u = sc.u, &u2 = sc.u2,
+       &s = sc.series;
+  mpfr_set_prec(f.get(), mpfr_get_prec(y));
+  mpfr_div_2si(f.get(), y, e, MPFR_RNDN);  // exact
+  const double fd = mpfr_get_d(f.get(), MPFR_RNDN);
+  const int i = std::clamp(static_cast<int>(std::lround((fd - 1.0) * 256.0)), 0, 256);
+  mpfr_set_prec(c.get(), 64);
+  for (Real* v : {&num, &den, &u, &u2, &s}) mpfr_set_prec(v->get(), wl);
+  mpfr_set_ui(c.get(), 256 + i, MPFR_RNDN);
+  mpfr_div_2ui(c.get(), c.get(), 8, MPFR_RNDN);
+  mpfr_sub(num.get(), f.get(), c.get(), MPFR_RNDN);
+  mpfr_add(den.get(), f.get(), c.get(), MPFR_RNDN);
+  mpfr_div(u.get(), num.get(), den.get(), MPFR_RNDN);
+  mpfr_sqr(u2.get(), u.get(), MPFR_RNDN);
+  mpfr_set(s.get(), table.inv_odd[terms - 1].get(), MPFR_RNDN);
+  for (int j = terms - 2; j >= 0; --j) {
+    mpfr_mul(s.get(), s.get(), u2.get(), MPFR_RNDN);
+    mpfr_add(s.get(), s.get(), table.inv_odd[j].get(), MPFR_RNDN);
+  }
+  mpfr_mul(s.get(), s.get(), u.get(), MPFR_RNDN);
+  mpfr_mul_2ui(s.get(), s.get(), 1, MPFR_RNDN);
+  mpfr_add(s.get(), s.get(), table.log_c[i].get(), MPFR_RNDN);
+  mpfr_mul_si(out, table.log2.get(), e, MPFR_RNDN);
+  mpfr_add(out, out, s.get(), MPFR_RNDN);
+  const double log_y = std::fabs(mpfr_get_d(out, MPFR_RNDN));
+  *absolute_error = (3.2 * log_y + 3.0) * std::exp2(-static_cast<double>(wl));
+  return true;
+}
+
+// Precision of x + i exactly, for 0 <= i <= n.
+mpfr_prec_t ExactShiftPrecision(mpfr_srcptr x, long n) {
+  if (mpfr_zero_p(x)) return 64;
+  const long top = std::max<long>(mpfr_get_exp(x), 64 - __builtin_clzll(static_cast<unsigned long long>(n) | 1ULL)) + 1;
+  const long bottom =
+      std::min<long>(0, mpfr_get_exp(x) - static_cast<long>(mpfr_get_prec(x)));
+  return static_cast<mpfr_prec_t>(std::max<long>(64, top - bottom + 2));
+}
+
+// out = 1/Gamma(x) at out's precision p, relative error <= *relative_error. False (out
+// untouched) where this method does not apply: p > 768, x < -2000, x > 2^40, or x a
+// non-positive integer (the caller knows 1/Gamma = 0 there).
+bool ReciprocalGammaStirling(mpfr_srcptr x, mpfr_ptr out, double* relative_error) {
+  const mpfr_prec_t p = mpfr_get_prec(out);
+  if (p > 768 || !mpfr_number_p(x)) return false;
+  const double xd = mpfr_get_d(x, MPFR_RNDN);
+  if (!(xd >= -2000.0 && xd <= 1099511627776.0)) return false;
+  if (mpfr_integer_p(x) && mpfr_sgn(x) <= 0) return false;
+  const mpfr_prec_t w = p + 16;
+  // Larger Y: fewer Stirling terms, more shift products; Y ~ w / 4 keeps both ~ w / 5.
+  const double big_y = std::max(24.0, std::floor(static_cast<double>(w) / 4.0));
+  const long n = xd >= big_y ? 0 : static_cast<long>(std::ceil(big_y - xd)) + 1;
+  const mpfr_prec_t shift_prec = ExactShiftPrecision(x, n);
+  Scratch& sc = GetScratch();
+  Real &y = sc.y, &factor = sc.factor, &product = sc.product;
+  mpfr_set_prec(y.get(), shift_prec);
+  mpfr_set_prec(factor.get(), shift_prec);
+  mpfr_set_prec(product.get(), w);
+  if (mpfr_add_ui(y.get(), x, static_cast<unsigned long>(n), MPFR_RNDN) != 0) return false;
+  const double yd = mpfr_get_d(y.get(), MPFR_RNDN);
+  if (!(yd >= big_y - 1.0)) return false;
+  double product_ops = 0.0;
+  if (n > 0) {
+    product_ops += mpfr_set(product.get(), x, MPFR_RNDN) != 0;
+    for (long i = 1; i < n; ++i) {
+      if (mpfr_add_ui(factor.get(), x, static_cast<unsigned long>(i), MPFR_RNDN) != 0) return false;
+      mpfr_mul(product.get(), product.get(), factor.get(), MPFR_RNDN);
+      product_ops += 1.0;
+    }
+  }
+  // Terms: the first m with |b_{m+1}| y^{-2m-1} < 2^-(w + 8), while m <= 1.5 y: there the
+  // terms decrease, and every Horner partial sum times its power of t is below |b_1| / y.
+  const double log2_y = std::log2(yd);
+  const double magnitude = std::fabs((yd - 0.5) * std::log(yd)) + yd + 2.0;
+  const mpfr_prec_t wl = w + static_cast<mpfr_prec_t>(std::ceil(std::log2(magnitude))) + 8;
+  int m = 0;
+  double log2_omitted = 0.0;
+  for (int j = 1;; ++j) {
+    if (j > 1.5 * yd || j > 400) return false;  // |b_{j+1} / b_j| / y^2 < 0.23: decreasing
+    StirlingTable& table = Stirling(std::max<mpfr_prec_t>(wl + 16, 320), j);
+    log2_omitted = table.log2_abs_b[j - 1] - (2.0 * j - 1.0) * log2_y;
+    if (log2_omitted < -static_cast<double>(w) - 8.0) {
+      m = j - 1;
+      break;
+    }
+  }
+  StirlingTable& table = Stirling(std::max<mpfr_prec_t>(wl + 16, 320), m + 1);
+  Real &log_y = sc.log_y, &l = sc.l, &t = sc.t, &s = sc.s;
+  for (Real* v : {&log_y, &l, &t, &s}) mpfr_set_prec(v->get(), wl);
+  double log_error = 0.0;
+  if (!TableLog(y.get(), log_y.get(), &log_error)) return false;
+  mpfr_sub_d(l.get(), y.get(), 0.5, MPFR_RNDN);
+  mpfr_mul(l.get(), l.get(), log_y.get(), MPFR_RNDN);
+  mpfr_sub(l.get(), l.get(), y.get(), MPFR_RNDN);
+  mpfr_add(l.get(), l.get(), table.half_log_2pi.get(), MPFR_RNDN);
+  if (m > 0) {
+    // sum_{j=1}^{m} b_j y^{1-2j} = (b_1 + t (b_2 + t (... + t b_m))) / y, t = 1/y^2.
+    // Step j of the Horner scheme is worth mag_j = |b_j| y^{1-2j} < 2^-9 in L, so it runs
+    // at wl + log2(mag_j) + 2 bits (whole limbs, at most wl), with t rounded to the same precision:
+    // its two roundings and the rounding of t then cost < 2^-wl each, 3 m 2^-wl in all.
+    mpfr_sqr(t.get(), y.get(), MPFR_RNDN);
+    mpfr_ui_div(t.get(), 1, t.get(), MPFR_RNDN);
+    const int limbs = static_cast<int>((wl + 63) / 64);
+    std::vector<Real>& t_at = sc.t_at;  // t at the step precisions, one per limb count
+    while (static_cast<int>(t_at.size()) < limbs) t_at.emplace_back(64);
+    char t_set[16] = {};  // limbs <= 14: wl <= 768 + 16 + 24 + 8
+    auto step_prec = [&](int j) {
+      const double log2_mag = table.log2_abs_b[j - 1] - (2.0 * j - 1.0) * log2_y;
+      return std::clamp<mpfr_prec_t>(
+          RoundUpToLimbs(static_cast<double>(wl) + std::ceil(log2_mag) + 2.0), 64, wl);
+    };
+    mpfr_set_prec(s.get(), step_prec(m));
+    mpfr_set(s.get(), table.b[m - 1].get(), MPFR_RNDN);
+    for (int j = m - 1; j >= 1; --j) {
+      const mpfr_prec_t pj = step_prec(j);
+      if (pj > mpfr_get_prec(s.get())) mpfr_prec_round(s.get(), pj, MPFR_RNDN);  // exact
+      const std::size_t tier = static_cast<std::size_t>((pj + 63) / 64 - 1);
+      Real& tj = t_at[tier];
+      if (!t_set[tier] || mpfr_get_prec(tj.get()) != pj) {
+        mpfr_set_prec(tj.get(), pj);
+        mpfr_set(tj.get(), t.get(), MPFR_RNDN);
+        t_set[tier] = 1;
+      }
+      mpfr_mul(s.get(), s.get(), tj.get(), MPFR_RNDN);
+      mpfr_add(s.get(), s.get(), table.b[j - 1].get(), MPFR_RNDN);
+    }
+    mpfr_prec_round(s.get(), wl, MPFR_RNDN);  // exact: wl >= the last step's precision
+    mpfr_div(s.get(), s.get(), y.get(), MPFR_RNDN);
+    mpfr_add(l.get(), l.get(), s.get(), MPFR_RNDN);
+  }
+  mpfr_neg(l.get(), l.get(), MPFR_RNDN);
+  Real& e = sc.e;
+  mpfr_set_prec(e.get(), w);
+  mpfr_exp(e.get(), l.get(), MPFR_RNDN);
+  if (n > 0) {
+    mpfr_mul(e.get(), e.get(), product.get(), MPFR_RNDN);
+    product_ops += 1.0;
+  }
+  mpfr_set(out, e.get(), MPFR_RNDN);
+  if (!mpfr_number_p(out) || mpfr_zero_p(out)) return false;  // outside MPFR's exponent range
+  const double error_l = (8.0 * magnitude + 3.0 * m + 8.0) * std::exp2(-static_cast<double>(wl)) +
+                         1.01 * std::fabs(yd - 0.5) * log_error + 1.01 * std::exp2(log2_omitted);
+  *relative_error = std::exp2(-static_cast<double>(p)) +  // the final rounding to p bits
+                    1.01 * ((product_ops + 1.0) * std::exp2(-static_cast<double>(w)) +
+                            1.01 * error_l);
+  return true;
+}
+
 }  // namespace
 
 struct MultiprecisionSeries::Impl {
   double alpha, beta, gamma;
   std::string invalid_reason;  // non-empty: every Evaluate refuses
-  // alpha = recurrence_p / recurrence_q exactly; recurrence_q == 0: one mpfr_gamma per k.
+  // alpha = recurrence_p / recurrence_q exactly; recurrence_q == 0: one 1/Gamma per k.
   int recurrence_p = 0, recurrence_q = 0;
 
   // Multiprecision coefficients c_k = (gamma)_k / (k! Gamma(alpha k + beta)), c_k at
   // coef_bits[k] bits. With the recurrence all share coef_prec (the chain is sequential
   // and cheap); without it each has the precision its term needed so far, since most terms
-  // lie far below sum |terms| and one mpfr_gamma costs ~ prec^1.6.
+  // lie far below sum |terms| and one 1/Gamma costs ~ prec^1.5.
   mpfr_prec_t coef_prec = 0;
   std::vector<Real> coef;
   std::vector<mpfr_prec_t> coef_bits;
@@ -183,7 +451,8 @@ struct MultiprecisionSeries::Impl {
     // double like 0.1 or 1.9 is not 1/10 or 19/10. Using the recurrence for those would
     // evaluate the series for the rational neighbour, which changes term k by a relative
     // ~ k psi(alpha k + beta) * 1e-16, amplified by the cancellation S / |E|: far above
-    // the working precision. They take mpfr_gamma per coefficient instead.
+    // the working precision. They take one 1/Gamma per coefficient instead
+    // (ReciprocalGammaStirling, else mpfr_gamma).
     for (int q = 1; q <= kMaxRecurrenceDenominator; q *= 2) {
       const double p = a * q;
       if (p == std::floor(p) && p >= 1.0 && p <= kMaxRecurrenceNumerator) {
@@ -297,8 +566,9 @@ struct MultiprecisionSeries::Impl {
   }
 
   // Without the recurrence: c_k with at least prec bits (k <= number cached). The rising
-  // factorial has rising_prec >= prec bits and 2k roundings, the Gamma value and the
-  // division one each: relative error <= (2k + 2) 2^-prec.
+  // factorial has rising_prec >= prec bits and 2k roundings; with mpfr_gamma the Gamma
+  // value and the division one each: relative error <= (2k + 2) 2^-prec; with
+  // ReciprocalGammaStirling its stated bound plus one rounding for the product.
   void EnsureDirectCoefficient(int k, mpfr_prec_t prec) {
     if (k < static_cast<int>(coef.size()) && coef_bits[k] >= prec) return;
     EnsureRising(k + 1, prec);
@@ -308,10 +578,18 @@ struct MultiprecisionSeries::Impl {
     if (mpfr_integer_p(x.get()) && mpfr_sgn(x.get()) <= 0) {
       mpfr_set_zero(c.get(), 1);  // 1/Gamma vanishes at the poles
     } else {
-      Real g(prec);
-      mpfr_gamma(g.get(), x.get(), MPFR_RNDN);
-      mpfr_div(c.get(), rising_values[k].get(), g.get(), MPFR_RNDN);  // 0 if Gamma overflowed
-      ops = 2.0 * k + 2.0;
+      Real r(prec);
+      double recip_error = 0.0;
+      if (ReciprocalGammaStirling(x.get(), r.get(), &recip_error)) {
+        // rising: 2k roundings at >= prec bits; 1/Gamma: recip_error; the product: one.
+        mpfr_mul(c.get(), rising_values[k].get(), r.get(), MPFR_RNDN);
+        ops = 1.01 * (2.0 * k + 1.0 + recip_error * std::exp2(static_cast<double>(prec)));
+      } else {
+        Real g(prec);
+        mpfr_gamma(g.get(), x.get(), MPFR_RNDN);
+        mpfr_div(c.get(), rising_values[k].get(), g.get(), MPFR_RNDN);  // 0 if Gamma overflowed
+        ops = 2.0 * k + 2.0;
+      }
     }
     const double log2_abs = Log2Abs(c.get());
     if (k == static_cast<int>(coef.size())) {
@@ -484,6 +762,21 @@ struct MultiprecisionSeries::Impl {
     return true;
   }
 };
+
+ReciprocalGammaCheck CheckReciprocalGamma(double alpha, int k, double beta, int bits) {
+  ReciprocalGammaCheck check;
+  Real x(64), out(std::max(bits, 64)), exact(std::max(bits, 64) + 64);
+  ExactAffine(alpha, k, beta, x);
+  if (!ReciprocalGammaStirling(x.get(), out.get(), &check.error_bound)) return check;
+  check.applicable = true;
+  mpfr_gamma(exact.get(), x.get(), MPFR_RNDN);
+  mpfr_ui_div(exact.get(), 1, exact.get(), MPFR_RNDN);
+  Real difference(std::max(bits, 64) + 64);
+  mpfr_sub(difference.get(), out.get(), exact.get(), MPFR_RNDN);
+  mpfr_div(difference.get(), difference.get(), exact.get(), MPFR_RNDN);
+  check.relative_error = std::fabs(mpfr_get_d(difference.get(), MPFR_RNDN));
+  return check;
+}
 
 MultiprecisionSeries::MultiprecisionSeries(double alpha, double beta, double gamma)
     : alpha_(alpha), beta_(beta), gamma_(gamma),

@@ -54,7 +54,8 @@ class MultiprecisionSeries {
                                       int max_terms = 20000);
 
   // True when alpha = p / q exactly (q a power of two <= 64, small p), so the coefficients
-  // come from Gamma(x + p) = Gamma(x) x (x+1)...(x+p-1) instead of one mpfr_gamma each.
+  // come from Gamma(x + p) = Gamma(x) x (x+1)...(x+p-1) instead of one 1/Gamma each
+  // (Stirling's series in MPFR arithmetic, mpfr_gamma where that does not apply).
   bool UsesGammaRecurrence() const;
   int CachedCoefficients() const;
   int CachedPrecisionBits() const;  // the highest precision of a cached coefficient
@@ -66,6 +67,17 @@ class MultiprecisionSeries {
   double gamma_;
   std::unique_ptr<Impl> impl_;
 };
+
+// Test hook for the coefficient arithmetic: 1/Gamma(alpha k + beta) at `bits` bits as the
+// series computes it without mpfr_gamma (Stirling's series, see the .cc), compared with
+// mpfr_gamma at bits + 64. applicable = false where that method does not apply (the series
+// then calls mpfr_gamma).
+struct ReciprocalGammaCheck {
+  bool applicable = false;
+  double relative_error = 0.0;  // |computed / exact - 1|
+  double error_bound = 0.0;     // the relative bound the series' error model uses
+};
+ReciprocalGammaCheck CheckReciprocalGamma(double alpha, int k, double beta, int bits);
 
 }  // namespace frode::internal
 

@@ -5,6 +5,7 @@
 // evaluated and the Prabhakar / beta <= 0 series summed directly in mpmath 1.3.0 at
 // mp.dps = 80 and again at mp.dps = 160 (identical to 17 digits), at the double z the test
 // passes, and printed with 17 significant digits.
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <complex>
@@ -190,6 +191,38 @@ TEST(MultiprecisionSeries, PerCoefficientPrecisionDoesNotDependOnHistory) {
     EXPECT_EQ(reused.value.imag(), fresh.value.imag()) << z;
     EXPECT_LE(std::abs(reused.value - fresh.value), reused.error_estimate);
   }
+}
+
+// The coefficients' 1/Gamma without mpfr_gamma (Stirling's series after an upward shift,
+// table logarithm): within its stated bound of the correctly rounded value, at the
+// precisions and arguments the series uses (x = alpha k + beta exactly, poles excluded),
+// including negative x between the poles and x far past the shift threshold.
+TEST(MultiprecisionSeries, StirlingReciprocalGammaWithinItsBound) {
+  const double alphas[] = {0.554, 0.762, 1.016, 1.111, 1.2, 1.9, 0.1 + 1e-9};
+  const double betas[] = {-7.3, -1.0, 0.0, 0.5, 1.111, 2.0};
+  int checked = 0;
+  double worst_ratio = 0.0;
+  for (int bits : {64, 128, 192, 256, 320, 448, 640}) {
+    for (double alpha : alphas) {
+      for (double beta : betas) {
+        for (int k : {0, 1, 2, 3, 7, 20, 41, 100, 333, 1500}) {
+          const ReciprocalGammaCheck c = CheckReciprocalGamma(alpha, k, beta, bits);
+          const double x = alpha * k + beta;
+          if (x <= 0 && x == std::floor(x)) {
+            EXPECT_FALSE(c.applicable) << x;  // a pole: the series stores an exact zero
+            continue;
+          }
+          ASSERT_TRUE(c.applicable) << "bits " << bits << " x " << x;
+          EXPECT_LE(c.relative_error, c.error_bound) << "bits " << bits << " x " << x;
+          // Honest but not absurd: within a few units of the final rounding.
+          EXPECT_LE(c.error_bound, 4.0 * std::ldexp(1.0, -bits)) << "bits " << bits << " x " << x;
+          worst_ratio = std::max(worst_ratio, c.relative_error / c.error_bound);
+          ++checked;
+        }
+      }
+    }
+  }
+  std::printf("%d values, worst error / bound %.3f\n", checked, worst_ratio);
 }
 
 double Microseconds(std::chrono::steady_clock::duration d) {
