@@ -11,6 +11,8 @@
 #include <utility>
 #include <vector>
 
+#include "verification/double_double.h"
+
 // Error model (u = 2^-p at working precision p, every MPFR/MPC operation correctly rounded,
 // so each one has relative error <= u, for complex values in modulus):
 //  * z^k by repeated multiplication: <= 1.01 k u relative (k u < 0.01 always holds);
@@ -39,6 +41,9 @@ constexpr int kTargetBits = 64;
 constexpr int kMarginBits = 16;
 // Coefficients carry more bits than the sum, so their rounding is a minor error term.
 constexpr int kGuardBits = 32;
+// Coefficients needing at most this many bits come from double-double arithmetic
+// (verification/double_double.h, >= 78 bits for x <= 1e6) instead of MPFR.
+constexpr int kDoubleDoubleBits = 76;
 // The recurrence Gamma(x + p) = Gamma(x) x...(x+p-1) costs p multiplications; mpfr_gamma
 // costs roughly as much as 200 of them at 256 bits, so larger p is not worth it.
 constexpr int kMaxRecurrenceNumerator = 192;
@@ -155,32 +160,59 @@ void ExactAffine(double a, std::int64_t k, double b, Real& out) {
 // <= (8 M + 3 m + 8) 2^-wl + |y - 1/2| (error of ln y) + (first omitted term); exp(-L) adds u_w relative and turns
 // the absolute error e_L of L into a relative error e^{e_L} - 1 <= 1.01 e_L.
 
+// Table constants and their copies rounded to whole limbs on demand: MPFR's additions and
+// multiplications cost as much as their widest operand, and the tables are kept at the
+// highest precision any call needed. A copy at 64 l >= the precision it is combined
+// with adds one rounding of relative 2^-(64 l) to the value; the error bounds below
+// count the table values as rounded at the working precision for that reason.
+struct TieredValues {
+  std::vector<Real> master;
+  std::vector<std::vector<Real>> tiers;  // tiers[l - 1][i]: master[i] at 64 l bits
+  void Clear() {
+    master.clear();
+    tiers.clear();
+  }
+  mpfr_srcptr At(std::size_t i, mpfr_prec_t prec) {
+    const std::size_t l = static_cast<std::size_t>((prec + 63) / 64);
+    if (static_cast<mpfr_prec_t>(64 * l) >= mpfr_get_prec(master[i].get())) return master[i].get();
+    if (tiers.size() < l) tiers.resize(l);
+    std::vector<Real>& tier = tiers[l - 1];
+    while (tier.size() <= i) {
+      Real r(static_cast<mpfr_prec_t>(64 * l));
+      mpfr_set(r.get(), master[tier.size()].get(), MPFR_RNDN);
+      tier.push_back(std::move(r));
+    }
+    return tier[i].get();
+  }
+};
+
 // b_j = B_2j / (2j (2j-1)) = (-1)^{j+1} 2 (2j)! zeta(2j) / ((2 pi)^{2j} 2j (2j-1)) at the
 // precision of the table, relative error <= (2j + 8) 2^-prec; one table per thread (the
 // cache is shared by every series object of the thread), grown on demand.
 struct StirlingTable {
   mpfr_prec_t prec = 0;
-  std::vector<Real> b;            // b[j - 1] = b_j
+  TieredValues b;                 // b.master[j - 1] = b_j
   std::vector<double> log2_abs_b;
-  Real half_log_2pi{64};          // ln(2 pi) / 2, 1 rounding after 3 correctly rounded ops
+  TieredValues half_log_2pi;      // ln(2 pi) / 2, 1 rounding after 3 correctly rounded ops
 };
 
 StirlingTable& Stirling(mpfr_prec_t prec, int terms) {
   thread_local StirlingTable table;
   if (prec > table.prec) {
     table.prec = prec;
-    table.b.clear();
+    table.b.Clear();
     table.log2_abs_b.clear();
-    mpfr_set_prec(table.half_log_2pi.get(), prec);
-    Real two_pi(prec + 16);
+    table.half_log_2pi.Clear();
+    Real two_pi(prec + 16), half_log(prec);
     mpfr_const_pi(two_pi.get(), MPFR_RNDN);
     mpfr_mul_2ui(two_pi.get(), two_pi.get(), 1, MPFR_RNDN);
-    mpfr_log(table.half_log_2pi.get(), two_pi.get(), MPFR_RNDN);
-    mpfr_div_2ui(table.half_log_2pi.get(), table.half_log_2pi.get(), 1, MPFR_RNDN);
+    mpfr_log(half_log.get(), two_pi.get(), MPFR_RNDN);
+    mpfr_div_2ui(half_log.get(), half_log.get(), 1, MPFR_RNDN);
+    table.half_log_2pi.master.push_back(std::move(half_log));
   }
   const mpfr_prec_t p = table.prec;
-  while (static_cast<int>(table.b.size()) < terms) {
-    const unsigned long j = table.b.size() + 1;
+  while (static_cast<int>(table.b.master.size()) < terms) {
+    const unsigned long j = table.b.master.size() + 1;
     Real v(p), t(p);
     mpfr_zeta_ui(v.get(), 2 * j, MPFR_RNDN);
     mpfr_fac_ui(t.get(), 2 * j, MPFR_RNDN);
@@ -193,48 +225,62 @@ StirlingTable& Stirling(mpfr_prec_t prec, int terms) {
     mpfr_div_ui(v.get(), v.get(), 2 * j * (2 * j - 1), MPFR_RNDN);
     if (j % 2 == 0) mpfr_neg(v.get(), v.get(), MPFR_RNDN);
     table.log2_abs_b.push_back(Log2Abs(v.get()));
-    table.b.push_back(std::move(v));
+    table.b.master.push_back(std::move(v));
   }
   return table;
 }
 
 // ln y for y > 0 without mpfr_log (an AGM, ~ 3-4 us at 256-384 bits): y = 2^e f with
-// f in [1, 2), c = 1 + i/256 the nearest table point, u = (f - c) / (f + c) (|u| <= 2^-10)
-// and ln f = ln c + 2 atanh u = ln c + 2 u sum_i u^{2i} / (2i + 1), Horner in u^2.
-// Error (u_w = 2^-wl at the precision wl of out, table at >= wl + 16 bits): u carries <= 3.1
-// u_w relative (f - c, f + c and the quotient round once each), the Horner sum <= 4 u_w
-// (its terms after the first are below 2^-20), the truncation < 2^-(wl + 4) relative to
-// 2u; e ln 2 <= 1.1 |e ln 2| u_w; the two additions <= (|ln y| + 1) u_w each. So the
-// absolute error of ln y is <= (3.2 |ln y| + 3) 2^-wl (ln c <= ln 2, |2u| <= 2^-9).
+// f in [1, 2), c = c1 c2 with c1 = 1 + i/256 and c2 = 1 + j/2^16 (|j| <= 128) the nearest
+// table points (c exact in 26 bits), u = (f - c) / (f + c) (|u| <= 2^-18) and
+// ln f = ln c1 + ln c2 + 2 atanh u = ln c1 + ln c2 + 2 u sum_i u^{2i} / (2i + 1), Horner
+// in u^2. Error (u_w = 2^-wl at the precision wl of out, tables at >= wl bits): u carries
+// <= 3.1 u_w relative (f - c, f + c and the quotient round once each), the Horner sum
+// <= 3 u_w (its terms after the first are below 2^-36), the truncation < 2^-(wl + 4)
+// relative to 2u; e ln 2 <= 2 |e ln 2| u_w (ln 2 from the table, and the product);
+// ln c1 + ln c2 <= 4 ln 2 u_w (table copies and two additions); the last addition
+// <= |ln y| u_w. With |e ln 2| <= |ln y| + ln 2 the absolute error of ln y is
+// <= (3.2 |ln y| + 5) 2^-wl.
 struct LogTable {
   mpfr_prec_t prec = 0;
-  std::vector<Real> log_c;     // ln(1 + i/256), i = 0..256
-  std::vector<Real> inv_odd;   // 1 / (2i + 1)
-  Real log2{64};
+  TieredValues log_c;     // ln(1 + i/256), i = 0..256
+  TieredValues log_c2;    // ln(1 + (j - 128)/2^16), j = 0..256
+  TieredValues inv_odd;   // 1 / (2i + 1)
+  TieredValues log2;
 };
 
 LogTable& Logs(mpfr_prec_t prec) {
   thread_local LogTable table;
   if (prec > table.prec) {
     table.prec = prec;
-    table.log_c.clear();
-    table.inv_odd.clear();
+    table.log_c.Clear();
+    table.log_c2.Clear();
+    table.inv_odd.Clear();
+    table.log2.Clear();
     Real c(64);
     for (int i = 0; i <= 256; ++i) {
       mpfr_set_ui(c.get(), 256 + i, MPFR_RNDN);
       mpfr_div_2ui(c.get(), c.get(), 8, MPFR_RNDN);  // exact
       Real v(prec);
       mpfr_log(v.get(), c.get(), MPFR_RNDN);
-      table.log_c.push_back(std::move(v));
+      table.log_c.master.push_back(std::move(v));
+    }
+    for (int j = 0; j <= 256; ++j) {
+      mpfr_set_ui(c.get(), 65536 + j - 128, MPFR_RNDN);
+      mpfr_div_2ui(c.get(), c.get(), 16, MPFR_RNDN);  // exact
+      Real v(prec);
+      mpfr_log(v.get(), c.get(), MPFR_RNDN);
+      table.log_c2.master.push_back(std::move(v));
     }
     for (int i = 0; i < 64; ++i) {
       Real v(prec);
       mpfr_set_ui(v.get(), 1, MPFR_RNDN);
       mpfr_div_ui(v.get(), v.get(), static_cast<unsigned long>(2 * i + 1), MPFR_RNDN);
-      table.inv_odd.push_back(std::move(v));
+      table.inv_odd.master.push_back(std::move(v));
     }
-    mpfr_set_prec(table.log2.get(), prec);
-    mpfr_const_log2(table.log2.get(), MPFR_RNDN);
+    Real log2(prec);
+    mpfr_const_log2(log2.get(), MPFR_RNDN);
+    table.log2.master.push_back(std::move(log2));
   }
   return table;
 }
@@ -256,7 +302,7 @@ Scratch& GetScratch() {
 bool TableLog(mpfr_srcptr y, mpfr_ptr out, double* absolute_error) {
   if (!mpfr_regular_p(y) || mpfr_sgn(y) <= 0) return false;
   const mpfr_prec_t wl = mpfr_get_prec(out);
-  const int terms = static_cast<int>(wl / 20) + 2;  // u^{2 terms} < 2^-(20 terms) < 2^-(wl+4)
+  const int terms = static_cast<int>(wl / 36) + 2;  // u^{2 terms} < 2^-(36 terms) < 2^-(wl+4)
   if (terms > 64) return false;
   LogTable& table = Logs(std::max<mpfr_prec_t>(wl + 16, 384));
   const long e = mpfr_get_exp(y) - 1;  // y = 2^e f, f in [1, 2)
@@ -267,26 +313,29 @@ bool TableLog(mpfr_srcptr y, mpfr_ptr out, double* absolute_error) {
   mpfr_div_2si(f.get(), y, e, MPFR_RNDN);  // exact
   const double fd = mpfr_get_d(f.get(), MPFR_RNDN);
   const int i = std::clamp(static_cast<int>(std::lround((fd - 1.0) * 256.0)), 0, 256);
+  const double c1 = 1.0 + i / 256.0;
+  const int j = std::clamp(static_cast<int>(std::lround((fd / c1 - 1.0) * 65536.0)), -128, 128);
   mpfr_set_prec(c.get(), 64);
   for (Real* v : {&num, &den, &u, &u2, &s}) mpfr_set_prec(v->get(), wl);
-  mpfr_set_ui(c.get(), 256 + i, MPFR_RNDN);
-  mpfr_div_2ui(c.get(), c.get(), 8, MPFR_RNDN);
+  mpfr_set_ui(c.get(), static_cast<unsigned long>((256 + i) * (65536 + j)), MPFR_RNDN);
+  mpfr_div_2ui(c.get(), c.get(), 24, MPFR_RNDN);  // c1 c2, exact
   mpfr_sub(num.get(), f.get(), c.get(), MPFR_RNDN);
   mpfr_add(den.get(), f.get(), c.get(), MPFR_RNDN);
   mpfr_div(u.get(), num.get(), den.get(), MPFR_RNDN);
   mpfr_sqr(u2.get(), u.get(), MPFR_RNDN);
-  mpfr_set(s.get(), table.inv_odd[terms - 1].get(), MPFR_RNDN);
+  mpfr_set(s.get(), table.inv_odd.At(terms - 1, wl), MPFR_RNDN);
   for (int j = terms - 2; j >= 0; --j) {
     mpfr_mul(s.get(), s.get(), u2.get(), MPFR_RNDN);
-    mpfr_add(s.get(), s.get(), table.inv_odd[j].get(), MPFR_RNDN);
+    mpfr_add(s.get(), s.get(), table.inv_odd.At(j, wl), MPFR_RNDN);
   }
   mpfr_mul(s.get(), s.get(), u.get(), MPFR_RNDN);
   mpfr_mul_2ui(s.get(), s.get(), 1, MPFR_RNDN);
-  mpfr_add(s.get(), s.get(), table.log_c[i].get(), MPFR_RNDN);
-  mpfr_mul_si(out, table.log2.get(), e, MPFR_RNDN);
+  mpfr_add(s.get(), s.get(), table.log_c.At(i, wl), MPFR_RNDN);
+  mpfr_add(s.get(), s.get(), table.log_c2.At(j + 128, wl), MPFR_RNDN);
+  mpfr_mul_si(out, table.log2.At(0, wl), e, MPFR_RNDN);
   mpfr_add(out, out, s.get(), MPFR_RNDN);
   const double log_y = std::fabs(mpfr_get_d(out, MPFR_RNDN));
-  *absolute_error = (3.2 * log_y + 3.0) * std::exp2(-static_cast<double>(wl));
+  *absolute_error = (3.2 * log_y + 5.0) * std::exp2(-static_cast<double>(wl));
   return true;
 }
 
@@ -309,8 +358,10 @@ bool ReciprocalGammaStirling(mpfr_srcptr x, mpfr_ptr out, double* relative_error
   if (!(xd >= -2000.0 && xd <= 1099511627776.0)) return false;
   if (mpfr_integer_p(x) && mpfr_sgn(x) <= 0) return false;
   const mpfr_prec_t w = p + 16;
-  // Larger Y: fewer Stirling terms, more shift products; Y ~ w / 4 keeps both ~ w / 5.
-  const double big_y = std::max(24.0, std::floor(static_cast<double>(w) / 4.0));
+  // Larger Y: fewer Stirling terms, more shift products. Y ~ w / 6 minimised the
+  // instruction count over the fallback arguments of the mixed benchmarks (w / 8 runs into
+  // the m <= 1.5 y limit below).
+  const double big_y = std::max(24.0, std::floor(static_cast<double>(w) / 6.0));
   const long n = xd >= big_y ? 0 : static_cast<long>(std::ceil(big_y - xd)) + 1;
   const mpfr_prec_t shift_prec = ExactShiftPrecision(x, n);
   Scratch& sc = GetScratch();
@@ -354,7 +405,7 @@ bool ReciprocalGammaStirling(mpfr_srcptr x, mpfr_ptr out, double* relative_error
   mpfr_sub_d(l.get(), y.get(), 0.5, MPFR_RNDN);
   mpfr_mul(l.get(), l.get(), log_y.get(), MPFR_RNDN);
   mpfr_sub(l.get(), l.get(), y.get(), MPFR_RNDN);
-  mpfr_add(l.get(), l.get(), table.half_log_2pi.get(), MPFR_RNDN);
+  mpfr_add(l.get(), l.get(), table.half_log_2pi.At(0, wl), MPFR_RNDN);
   if (m > 0) {
     // sum_{j=1}^{m} b_j y^{1-2j} = (b_1 + t (b_2 + t (... + t b_m))) / y, t = 1/y^2.
     // Step j of the Horner scheme is worth mag_j = |b_j| y^{1-2j} < 2^-9 in L, so it runs
@@ -372,7 +423,7 @@ bool ReciprocalGammaStirling(mpfr_srcptr x, mpfr_ptr out, double* relative_error
           RoundUpToLimbs(static_cast<double>(wl) + std::ceil(log2_mag) + 2.0), 64, wl);
     };
     mpfr_set_prec(s.get(), step_prec(m));
-    mpfr_set(s.get(), table.b[m - 1].get(), MPFR_RNDN);
+    mpfr_set(s.get(), table.b.At(m - 1, step_prec(m)), MPFR_RNDN);
     for (int j = m - 1; j >= 1; --j) {
       const mpfr_prec_t pj = step_prec(j);
       if (pj > mpfr_get_prec(s.get())) mpfr_prec_round(s.get(), pj, MPFR_RNDN);  // exact
@@ -384,7 +435,7 @@ bool ReciprocalGammaStirling(mpfr_srcptr x, mpfr_ptr out, double* relative_error
         t_set[tier] = 1;
       }
       mpfr_mul(s.get(), s.get(), tj.get(), MPFR_RNDN);
-      mpfr_add(s.get(), s.get(), table.b[j - 1].get(), MPFR_RNDN);
+      mpfr_add(s.get(), s.get(), table.b.At(j - 1, pj), MPFR_RNDN);
     }
     mpfr_prec_round(s.get(), wl, MPFR_RNDN);  // exact: wl >= the last step's precision
     mpfr_div(s.get(), s.get(), y.get(), MPFR_RNDN);
@@ -405,6 +456,29 @@ bool ReciprocalGammaStirling(mpfr_srcptr x, mpfr_ptr out, double* relative_error
   *relative_error = std::exp2(-static_cast<double>(p)) +  // the final rounding to p bits
                     1.01 * ((product_ops + 1.0) * std::exp2(-static_cast<double>(w)) +
                             1.01 * error_l);
+  return true;
+}
+
+// out = 1/Gamma(x) from dd::ReciprocalGamma for 0.5 <= x <= 1e6 (else false), rounded to
+// out's precision p <= 106. x is first rounded to a double-double, |error| <= u^2 |x|
+// (u = 2^-53), which moves 1/Gamma by a relative <= |psi(x)| u^2 |x| <= (ln x + 2) u^2 x
+// for x >= 0.5; the double-double result is exact in 128 bits up to 2^-128 relative.
+bool ReciprocalGammaDoubleDouble(mpfr_srcptr x, mpfr_ptr out, double* relative_error) {
+  const double hi = mpfr_get_d(x, MPFR_RNDN);
+  if (!(hi >= 0.5 && hi <= 1e6) || mpfr_get_prec(out) > 106) return false;
+  Real rest(mpfr_get_prec(x));
+  if (mpfr_sub_d(rest.get(), x, hi, MPFR_RNDN) != 0) return false;  // exact: x - round(x)
+  const double lo = mpfr_get_d(rest.get(), MPFR_RNDN);
+  const dd::ReciprocalGammaResult r = dd::ReciprocalGamma(dd::FastTwoSum(hi, lo));
+  if (!r.ok || !(r.relative_error < 0x1p-70)) return false;
+  Real v(128);
+  mpfr_set_d(v.get(), r.value.mantissa.hi, MPFR_RNDN);
+  mpfr_add_d(v.get(), v.get(), r.value.mantissa.lo, MPFR_RNDN);
+  mpfr_mul_2si(v.get(), v.get(), r.value.exponent, MPFR_RNDN);
+  mpfr_set(out, v.get(), MPFR_RNDN);
+  if (!mpfr_number_p(out) || mpfr_zero_p(out)) return false;  // outside MPFR's exponent range
+  *relative_error = std::exp2(-static_cast<double>(mpfr_get_prec(out))) +
+                    1.01 * (r.relative_error + (std::log(hi) + 2.0) * hi * dd::kU2 + 0x1p-128);
   return true;
 }
 
@@ -580,7 +654,11 @@ struct MultiprecisionSeries::Impl {
     } else {
       Real r(prec);
       double recip_error = 0.0;
-      if (ReciprocalGammaStirling(x.get(), r.get(), &recip_error)) {
+      if (prec <= kDoubleDoubleBits && ReciprocalGammaDoubleDouble(x.get(), r.get(), &recip_error)) {
+        // rising: 2k roundings at >= prec bits; 1/Gamma: recip_error; the product: one.
+        mpfr_mul(c.get(), rising_values[k].get(), r.get(), MPFR_RNDN);
+        ops = 1.01 * (2.0 * k + 1.0 + recip_error * std::exp2(static_cast<double>(prec)));
+      } else if (ReciprocalGammaStirling(x.get(), r.get(), &recip_error)) {
         // rising: 2k roundings at >= prec bits; 1/Gamma: recip_error; the product: one.
         mpfr_mul(c.get(), rising_values[k].get(), r.get(), MPFR_RNDN);
         ops = 1.01 * (2.0 * k + 1.0 + recip_error * std::exp2(static_cast<double>(prec)));
@@ -726,9 +804,12 @@ struct MultiprecisionSeries::Impl {
       const double shortfall =
           est_x[k] > 0.5 ? plan.log2_sum_abs - (est_log2_abs_coef[k] + k * log2_abs_z) - 8.0
                          : 0.0;
+      const double term_bits =
+          static_cast<double>(needed_coef_prec) - std::clamp(shortfall, 0.0, 1e9);
       const mpfr_prec_t term_coef_prec =
-          std::min(full_coef_prec, RoundUpToLimbs(static_cast<double>(needed_coef_prec) -
-                                                  std::clamp(shortfall, 0.0, 1e9)));
+          term_bits <= kDoubleDoubleBits
+              ? kDoubleDoubleBits
+              : std::min(full_coef_prec, RoundUpToLimbs(term_bits));
       EnsureCoefficient(k, term_coef_prec, full_coef_prec, max_terms);
       ExtendEstimates(k + 2);
       if (k > 0) mpc_mul(power.get(), power.get(), z_mp.get(), MPC_RNDNN);
@@ -767,7 +848,12 @@ ReciprocalGammaCheck CheckReciprocalGamma(double alpha, int k, double beta, int 
   ReciprocalGammaCheck check;
   Real x(64), out(std::max(bits, 64)), exact(std::max(bits, 64) + 64);
   ExactAffine(alpha, k, beta, x);
-  if (!ReciprocalGammaStirling(x.get(), out.get(), &check.error_bound)) return check;
+  // The dispatch of EnsureDirectCoefficient: double-double first at low precision.
+  if (!(bits <= kDoubleDoubleBits &&
+        ReciprocalGammaDoubleDouble(x.get(), out.get(), &check.error_bound)) &&
+      !ReciprocalGammaStirling(x.get(), out.get(), &check.error_bound)) {
+    return check;
+  }
   check.applicable = true;
   mpfr_gamma(exact.get(), x.get(), MPFR_RNDN);
   mpfr_ui_div(exact.get(), 1, exact.get(), MPFR_RNDN);

@@ -69,7 +69,8 @@ class MultiprecisionSeries {
 };
 
 // Test hook for the coefficient arithmetic: 1/Gamma(alpha k + beta) at `bits` bits as the
-// series computes it without mpfr_gamma (Stirling's series, see the .cc), compared with
+// series computes it without mpfr_gamma (double-double arithmetic up to 76 bits and
+// x >= 0.5, else Stirling's series in MPFR arithmetic, see the .cc), compared with
 // mpfr_gamma at bits + 64. applicable = false where that method does not apply (the series
 // then calls mpfr_gamma).
 struct ReciprocalGammaCheck {

@@ -193,8 +193,8 @@ TEST(MultiprecisionSeries, PerCoefficientPrecisionDoesNotDependOnHistory) {
   }
 }
 
-// The coefficients' 1/Gamma without mpfr_gamma (Stirling's series after an upward shift,
-// table logarithm): within its stated bound of the correctly rounded value, at the
+// The coefficients' 1/Gamma without mpfr_gamma (double-double at 64 and 76 bits for
+// x >= 0.5; Stirling's series after an upward shift, table logarithm): within its stated bound of the correctly rounded value, at the
 // precisions and arguments the series uses (x = alpha k + beta exactly, poles excluded),
 // including negative x between the poles and x far past the shift threshold.
 TEST(MultiprecisionSeries, StirlingReciprocalGammaWithinItsBound) {
@@ -202,7 +202,7 @@ TEST(MultiprecisionSeries, StirlingReciprocalGammaWithinItsBound) {
   const double betas[] = {-7.3, -1.0, 0.0, 0.5, 1.111, 2.0};
   int checked = 0;
   double worst_ratio = 0.0;
-  for (int bits : {64, 128, 192, 256, 320, 448, 640}) {
+  for (int bits : {64, 76, 128, 192, 256, 320, 448, 640}) {
     for (double alpha : alphas) {
       for (double beta : betas) {
         for (int k : {0, 1, 2, 3, 7, 20, 41, 100, 333, 1500}) {
