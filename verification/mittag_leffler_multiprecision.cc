@@ -645,7 +645,7 @@ struct MultiprecisionSeries::Impl {
   // ReciprocalGammaStirling its stated bound plus one rounding for the product.
   void EnsureDirectCoefficient(int k, mpfr_prec_t prec) {
     if (k < static_cast<int>(coef.size()) && coef_bits[k] >= prec) return;
-    EnsureRising(k + 1, prec);
+    EnsureRising(k + 1, RoundUpToLimbs(static_cast<double>(prec)));  // rebuilt per limb only
     Real x(64), c(prec);
     ExactAffine(alpha, k, beta, x);
     double ops = 0.0;
@@ -800,7 +800,9 @@ struct MultiprecisionSeries::Impl {
       }
       // A term 2^d below sum |terms| (d from the double estimate, 8 bits to spare) needs
       // d fewer bits in its coefficient; not near the poles of Gamma (x <= 0.5), where the
-      // double estimate of 1/Gamma may be far off.
+      // double estimate of 1/Gamma may be far off. Without the recurrence the bit count is
+      // not rounded up to whole limbs: the cost of 1/Gamma follows the limbs of its
+      // internal precision, a few dozen bits above the request.
       const double shortfall =
           est_x[k] > 0.5 ? plan.log2_sum_abs - (est_log2_abs_coef[k] + k * log2_abs_z) - 8.0
                          : 0.0;
@@ -809,7 +811,7 @@ struct MultiprecisionSeries::Impl {
       const mpfr_prec_t term_coef_prec =
           term_bits <= kDoubleDoubleBits
               ? kDoubleDoubleBits
-              : std::min(full_coef_prec, RoundUpToLimbs(term_bits));
+              : std::min(full_coef_prec, static_cast<mpfr_prec_t>(std::ceil(term_bits)));
       EnsureCoefficient(k, term_coef_prec, full_coef_prec, max_terms);
       ExtendEstimates(k + 2);
       if (k > 0) mpc_mul(power.get(), power.get(), z_mp.get(), MPC_RNDNN);
