@@ -157,7 +157,7 @@ void ExactAffine(double a, std::int64_t k, double b, Real& out) {
 // correctly rounded): the n - 1 products and the conversion of x are <= (n + 1) u_w
 // relative (each factor x + i is exact); L is summed at precision wl with every
 // intermediate at most M = |(y - 1/2) ln y| + y + 2 in modulus, so its absolute error is
-// <= (8 M + 3 m + 8) 2^-wl + |y - 1/2| (error of ln y) + (first omitted term); exp(-L) adds u_w relative and turns
+// <= (8 M + 3 m + 10) 2^-wl + |y - 1/2| (error of ln y) + (first omitted term); exp(-L) adds u_w relative and turns
 // the absolute error e_L of L into a relative error e^{e_L} - 1 <= 1.01 e_L.
 
 // Table constants and their copies rounded to whole limbs on demand: MPFR's additions and
@@ -193,6 +193,7 @@ struct StirlingTable {
   mpfr_prec_t prec = 0;
   TieredValues b;                 // b.master[j - 1] = b_j
   std::vector<double> log2_abs_b;
+  std::vector<dd::DD> b_dd;       // b_j rounded to double-double (j <= 120: no overflow)
   TieredValues half_log_2pi;      // ln(2 pi) / 2, 1 rounding after 3 correctly rounded ops
 };
 
@@ -202,6 +203,7 @@ StirlingTable& Stirling(mpfr_prec_t prec, int terms) {
     table.prec = prec;
     table.b.Clear();
     table.log2_abs_b.clear();
+    table.b_dd.clear();
     table.half_log_2pi.Clear();
     Real two_pi(prec + 16), half_log(prec);
     mpfr_const_pi(two_pi.get(), MPFR_RNDN);
@@ -225,6 +227,12 @@ StirlingTable& Stirling(mpfr_prec_t prec, int terms) {
     mpfr_div_ui(v.get(), v.get(), 2 * j * (2 * j - 1), MPFR_RNDN);
     if (j % 2 == 0) mpfr_neg(v.get(), v.get(), MPFR_RNDN);
     table.log2_abs_b.push_back(Log2Abs(v.get()));
+    if (j <= 120) {
+      Real rest(p);
+      const double hi = mpfr_get_d(v.get(), MPFR_RNDN);
+      mpfr_sub_d(rest.get(), v.get(), hi, MPFR_RNDN);
+      table.b_dd.push_back(dd::FastTwoSum(hi, mpfr_get_d(rest.get(), MPFR_RNDN)));
+    }
     table.b.master.push_back(std::move(v));
   }
   return table;
@@ -422,9 +430,35 @@ bool ReciprocalGammaStirling(mpfr_srcptr x, mpfr_ptr out, double* relative_error
       return std::clamp<mpfr_prec_t>(
           RoundUpToLimbs(static_cast<double>(wl) + std::ceil(log2_mag) + 2.0), 64, wl);
     };
-    mpfr_set_prec(s.get(), step_prec(m));
-    mpfr_set(s.get(), table.b.At(m - 1, step_prec(m)), MPFR_RNDN);
-    for (int j = m - 1; j >= 1; --j) {
+    // The steps j >= top worth below 2^-(wl - 96) run in double-double: the partial sum
+    // s_top = b_top + t (b_{top+1} + ...) then carries <= 400 u^2 relative (b_j and t
+    // rounded to double-double, 2u^2 and 2 (j - top) u^2; two operations per step, 10u^2;
+    // u^2 = 2^-106), worth < 2^-(wl - 96) 1.3 400 2^-106 < 2^-wl in L.
+    int top = m;
+    if (m <= 120) {
+      while (top > 1 && table.log2_abs_b[top - 2] - (2.0 * top - 3.0) * log2_y <
+                            -static_cast<double>(wl) + 96.0) {
+        --top;
+      }
+    }
+    if (top < m) {
+      const double y_hi = mpfr_get_d(y.get(), MPFR_RNDN);
+      Real& rest = sc.factor;  // free again: the shift products are done
+      mpfr_set_prec(rest.get(), mpfr_get_prec(y.get()));
+      mpfr_sub_d(rest.get(), y.get(), y_hi, MPFR_RNDN);  // exact
+      const dd::DD y_dd = dd::FastTwoSum(y_hi, mpfr_get_d(rest.get(), MPFR_RNDN));
+      const dd::DD inv_y = dd::Div(dd::DD{1.0, 0.0}, y_dd);
+      const dd::DD t_dd = dd::Mul(inv_y, inv_y);
+      dd::DD tail = table.b_dd[m - 1];
+      for (int j = m - 1; j >= top; --j) tail = dd::Add(dd::Mul(tail, t_dd), table.b_dd[j - 1]);
+      mpfr_set_prec(s.get(), std::max<mpfr_prec_t>(step_prec(top), 128));
+      mpfr_set_d(s.get(), tail.hi, MPFR_RNDN);
+      mpfr_add_d(s.get(), s.get(), tail.lo, MPFR_RNDN);  // 2^-128 relative at most
+    } else {
+      mpfr_set_prec(s.get(), step_prec(m));
+      mpfr_set(s.get(), table.b.At(m - 1, step_prec(m)), MPFR_RNDN);
+    }
+    for (int j = top - 1; j >= 1; --j) {
       const mpfr_prec_t pj = step_prec(j);
       if (pj > mpfr_get_prec(s.get())) mpfr_prec_round(s.get(), pj, MPFR_RNDN);  // exact
       const std::size_t tier = static_cast<std::size_t>((pj + 63) / 64 - 1);
@@ -437,7 +471,7 @@ bool ReciprocalGammaStirling(mpfr_srcptr x, mpfr_ptr out, double* relative_error
       mpfr_mul(s.get(), s.get(), tj.get(), MPFR_RNDN);
       mpfr_add(s.get(), s.get(), table.b.At(j - 1, pj), MPFR_RNDN);
     }
-    mpfr_prec_round(s.get(), wl, MPFR_RNDN);  // exact: wl >= the last step's precision
+    if (mpfr_get_prec(s.get()) < wl) mpfr_prec_round(s.get(), wl, MPFR_RNDN);  // exact
     mpfr_div(s.get(), s.get(), y.get(), MPFR_RNDN);
     mpfr_add(l.get(), l.get(), s.get(), MPFR_RNDN);
   }
@@ -451,7 +485,7 @@ bool ReciprocalGammaStirling(mpfr_srcptr x, mpfr_ptr out, double* relative_error
   }
   mpfr_set(out, e.get(), MPFR_RNDN);
   if (!mpfr_number_p(out) || mpfr_zero_p(out)) return false;  // outside MPFR's exponent range
-  const double error_l = (8.0 * magnitude + 3.0 * m + 8.0) * std::exp2(-static_cast<double>(wl)) +
+  const double error_l = (8.0 * magnitude + 3.0 * m + 10.0) * std::exp2(-static_cast<double>(wl)) +
                          1.01 * std::fabs(yd - 0.5) * log_error + 1.01 * std::exp2(log2_omitted);
   *relative_error = std::exp2(-static_cast<double>(p)) +  // the final rounding to p bits
                     1.01 * ((product_ops + 1.0) * std::exp2(-static_cast<double>(w)) +
