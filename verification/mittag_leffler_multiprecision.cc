@@ -19,7 +19,9 @@
 //  * term c_k z^k: one more rounding; partial sums: <= u |s_k| <= u S_k each, with S_k the
 //    running sum of |terms|;
 //  * coefficient c_k: <= ops_k 2^-P relative at the cache precision P = p + guard, with
-//    ops_k counted while it is built;
+//    ops_k counted while it is built (for 1/Gamma without the recurrence: the bound stated
+//    by ReciprocalGammaStirling or ReciprocalGammaDoubleDouble below, or one rounding of
+//    mpfr_gamma);
 //  * the tail past the last term: the ratio bound rho of |t_{j+1} / t_j| for all j >= K
 //    (Gamma(x) / Gamma(x + alpha) decreases for x > 0 because psi increases there, and
 //    (gamma + j) / (j + 1) <= max(1, (gamma + K) / (K + 1))), so tail <= |t_K| rho / (1 - rho).
@@ -157,8 +159,9 @@ void ExactAffine(double a, std::int64_t k, double b, Real& out) {
 // correctly rounded): the n - 1 products and the conversion of x are <= (n + 1) u_w
 // relative (each factor x + i is exact); L is summed at precision wl with every
 // intermediate at most M = |(y - 1/2) ln y| + y + 2 in modulus, so its absolute error is
-// <= (8 M + 3 m + 10) 2^-wl + |y - 1/2| (error of ln y) + (first omitted term); exp(-L) adds u_w relative and turns
-// the absolute error e_L of L into a relative error e^{e_L} - 1 <= 1.01 e_L.
+// <= (8 M + 3 m + 10) 2^-wl + |y - 1/2| (error of ln y) + (first omitted term); exp(-L)
+// adds u_w relative and turns the absolute error e_L of L into a relative error
+// e^{e_L} - 1 <= 1.01 e_L.
 
 // Table constants and their copies rounded to whole limbs on demand: MPFR's additions and
 // multiplications cost as much as their widest operand, and the tables are kept at the
@@ -350,7 +353,8 @@ bool TableLog(mpfr_srcptr y, mpfr_ptr out, double* absolute_error) {
 // Precision of x + i exactly, for 0 <= i <= n.
 mpfr_prec_t ExactShiftPrecision(mpfr_srcptr x, long n) {
   if (mpfr_zero_p(x)) return 64;
-  const long top = std::max<long>(mpfr_get_exp(x), 64 - __builtin_clzll(static_cast<unsigned long long>(n) | 1ULL)) + 1;
+  const long n_bits = 64 - __builtin_clzll(static_cast<unsigned long long>(n) | 1ULL);
+  const long top = std::max<long>(mpfr_get_exp(x), n_bits) + 1;
   const long bottom =
       std::min<long>(0, mpfr_get_exp(x) - static_cast<long>(mpfr_get_prec(x)));
   return static_cast<mpfr_prec_t>(std::max<long>(64, top - bottom + 2));
@@ -688,7 +692,8 @@ struct MultiprecisionSeries::Impl {
     } else {
       Real r(prec);
       double recip_error = 0.0;
-      if (prec <= kDoubleDoubleBits && ReciprocalGammaDoubleDouble(x.get(), r.get(), &recip_error)) {
+      if (prec <= kDoubleDoubleBits &&
+          ReciprocalGammaDoubleDouble(x.get(), r.get(), &recip_error)) {
         // rising: 2k roundings at >= prec bits; 1/Gamma: recip_error; the product: one.
         mpfr_mul(c.get(), rising_values[k].get(), r.get(), MPFR_RNDN);
         ops = 1.01 * (2.0 * k + 1.0 + recip_error * std::exp2(static_cast<double>(prec)));

@@ -142,7 +142,8 @@ TEST(DoubleDouble, ReciprocalGammaRecurrence) {
     const ReciprocalGammaResult b = ReciprocalGamma(Add(DD{x, 0.0}, 1.0));
     ASSERT_TRUE(a.ok && b.ok);
     // x / Gamma(x + 1), aligned to a's exponent.
-    const DD xb = Ldexp(Mul(b.value.mantissa, x), static_cast<int>(b.value.exponent - a.value.exponent));
+    const DD xb = Ldexp(Mul(b.value.mantissa, x),
+                        static_cast<int>(b.value.exponent - a.value.exponent));
     EXPECT_LE(std::fabs(RelativeDifference(xb, a.value.mantissa)),
               1.01 * (a.relative_error + b.relative_error) + 8 * kU2) << x;
   }

@@ -194,9 +194,10 @@ TEST(MultiprecisionSeries, PerCoefficientPrecisionDoesNotDependOnHistory) {
 }
 
 // The coefficients' 1/Gamma without mpfr_gamma (double-double at 64 and 76 bits for
-// x >= 0.5; Stirling's series after an upward shift, table logarithm): within its stated bound of the correctly rounded value, at the
-// precisions and arguments the series uses (x = alpha k + beta exactly, poles excluded),
-// including negative x between the poles and x far past the shift threshold.
+// x >= 0.5; Stirling's series after an upward shift, table logarithm): within its stated
+// bound of the correctly rounded value, at the precisions and arguments the series uses
+// (x = alpha k + beta exactly, poles excluded), including negative x between the poles and
+// x far past the shift threshold.
 TEST(MultiprecisionSeries, StirlingReciprocalGammaWithinItsBound) {
   const double alphas[] = {0.554, 0.762, 1.016, 1.111, 1.2, 1.9, 0.1 + 1e-9};
   const double betas[] = {-7.3, -1.0, 0.0, 0.5, 1.111, 2.0};
