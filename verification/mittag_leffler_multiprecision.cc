@@ -189,20 +189,52 @@ struct TieredValues {
   }
 };
 
-// b_j = B_2j / (2j (2j-1)) = (-1)^{j+1} 2 (2j)! zeta(2j) / ((2 pi)^{2j} 2j (2j-1)) at the
-// precision of the table, relative error <= (2j + 8) 2^-prec; one table per thread (the
-// cache is shared by every series object of the thread), grown on demand.
+// b_j = B_2j / (2j (2j-1)) from the exact tangent numbers, correctly rounded to the
+// precision of the table; one table per thread (the cache is shared by every series object
+// of the thread), grown on demand.
+class BigInt {
+ public:
+  BigInt() { mpz_init(v_); }
+  ~BigInt() { mpz_clear(v_); }
+  BigInt(BigInt&& other) noexcept {
+    mpz_init(v_);
+    mpz_swap(v_, other.v_);
+  }
+  BigInt& operator=(BigInt&& other) noexcept {
+    mpz_swap(v_, other.v_);
+    return *this;
+  }
+  BigInt(const BigInt&) = delete;
+  BigInt& operator=(const BigInt&) = delete;
+  mpz_ptr get() { return v_; }
+
+ private:
+  mpz_t v_;
+};
+
 struct StirlingTable {
   mpfr_prec_t prec = 0;
+  std::vector<BigInt> tangent;    // tangent[j] = T_j, exact
   TieredValues b;                 // b.master[j - 1] = b_j
   std::vector<double> log2_abs_b;
   std::vector<dd::DD> b_dd;       // b_j rounded to double-double (j <= 120: no overflow)
   TieredValues half_log_2pi;      // ln(2 pi) / 2, 1 rounding after 3 correctly rounded ops
 };
 
+// The tables are rebuilt from scratch when a call needs more bits than they have; the
+// requests vary bit by bit (each coefficient at what its term needs), so they grow in
+// steps of 1.5x, at least to 384 bits, and never for a few bits more.
+mpfr_prec_t TablePrecision(mpfr_prec_t needed, mpfr_prec_t current) {
+  if (needed <= current) return current;
+  const double grown = std::max({static_cast<double>(needed), 1.5 * static_cast<double>(current),
+                                 384.0});
+  return static_cast<mpfr_prec_t>(128.0 * std::ceil(grown / 128.0));
+}
+
 StirlingTable& Stirling(mpfr_prec_t prec, int terms) {
   thread_local StirlingTable table;
   if (prec > table.prec) {
+    prec = TablePrecision(prec, table.prec);
     table.prec = prec;
     table.b.Clear();
     table.log2_abs_b.clear();
@@ -216,18 +248,35 @@ StirlingTable& Stirling(mpfr_prec_t prec, int terms) {
     table.half_log_2pi.master.push_back(std::move(half_log));
   }
   const mpfr_prec_t p = table.prec;
+  if (static_cast<int>(table.tangent.size()) <= terms) {  // tangent[0..n], index terms needed
+    // Tangent numbers T_1..T_n exactly (Brent and Harvey, "Fast computation of Bernoulli,
+    // tangent and secant numbers", 2011): O(n^2) small multiples of integers, far cheaper
+    // than mpfr_zeta_ui per term. b_j = (-1)^{j-1} T_j / (4^j (4^j - 1) (2j - 1)).
+    const int n = std::max({terms, 2 * static_cast<int>(table.tangent.size()), 64});
+    std::vector<BigInt> t(static_cast<std::size_t>(n + 1));
+    mpz_set_ui(t[1].get(), 1);
+    for (int k = 2; k <= n; ++k) mpz_mul_ui(t[k].get(), t[k - 1].get(), k - 1);
+    for (int k = 2; k <= n; ++k) {
+      for (int j = k; j <= n; ++j) {
+        mpz_mul_ui(t[j].get(), t[j].get(), j - k + 2);
+        mpz_addmul_ui(t[j].get(), t[j - 1].get(), j - k);
+      }
+    }
+    table.tangent = std::move(t);
+  }
   while (static_cast<int>(table.b.master.size()) < terms) {
     const unsigned long j = table.b.master.size() + 1;
-    Real v(p), t(p);
-    mpfr_zeta_ui(v.get(), 2 * j, MPFR_RNDN);
-    mpfr_fac_ui(t.get(), 2 * j, MPFR_RNDN);
-    mpfr_mul(v.get(), v.get(), t.get(), MPFR_RNDN);
-    mpfr_const_pi(t.get(), MPFR_RNDN);
-    mpfr_mul_2ui(t.get(), t.get(), 1, MPFR_RNDN);
-    mpfr_pow_ui(t.get(), t.get(), 2 * j, MPFR_RNDN);
-    mpfr_div(v.get(), v.get(), t.get(), MPFR_RNDN);
-    mpfr_mul_2ui(v.get(), v.get(), 1, MPFR_RNDN);
-    mpfr_div_ui(v.get(), v.get(), 2 * j * (2 * j - 1), MPFR_RNDN);
+    Real v(p);
+    mpq_t q;
+    mpq_init(q);
+    mpz_set(mpq_numref(q), table.tangent[j].get());
+    mpz_ui_pow_ui(mpq_denref(q), 4, j);                    // 4^j
+    mpz_sub_ui(mpq_denref(q), mpq_denref(q), 1);           // 4^j - 1
+    mpz_mul_2exp(mpq_denref(q), mpq_denref(q), 2 * j);     // 4^j (4^j - 1)
+    mpz_mul_ui(mpq_denref(q), mpq_denref(q), 2 * j - 1);
+    mpq_canonicalize(q);
+    mpfr_set_q(v.get(), q, MPFR_RNDN);  // correctly rounded: one rounding of the exact b_j
+    mpq_clear(q);
     if (j % 2 == 0) mpfr_neg(v.get(), v.get(), MPFR_RNDN);
     table.log2_abs_b.push_back(Log2Abs(v.get()));
     if (j <= 120) {
@@ -260,9 +309,16 @@ struct LogTable {
   TieredValues log2;
 };
 
-LogTable& Logs(mpfr_prec_t prec) {
+// The table (514 logarithms, ~2.5 ms at 384 bits) once a thread has asked for this many
+// logarithms: a one-off evaluation pays mpfr_log per coefficient instead.
+constexpr long kLogTableAfterCalls = 400;
+
+LogTable* Logs(mpfr_prec_t prec) {
   thread_local LogTable table;
+  thread_local long calls = 0;
+  if (prec > table.prec && ++calls < kLogTableAfterCalls) return nullptr;
   if (prec > table.prec) {
+    prec = TablePrecision(prec, table.prec);
     table.prec = prec;
     table.log_c.Clear();
     table.log_c2.Clear();
@@ -293,7 +349,7 @@ LogTable& Logs(mpfr_prec_t prec) {
     mpfr_const_log2(log2.get(), MPFR_RNDN);
     table.log2.master.push_back(std::move(log2));
   }
-  return table;
+  return &table;
 }
 
 // Scratch variables of TableLog and ReciprocalGammaStirling, one set per thread: an
@@ -315,7 +371,14 @@ bool TableLog(mpfr_srcptr y, mpfr_ptr out, double* absolute_error) {
   const mpfr_prec_t wl = mpfr_get_prec(out);
   const int terms = static_cast<int>(wl / 36) + 2;  // u^{2 terms} < 2^-(36 terms) < 2^-(wl+4)
   if (terms > 64) return false;
-  LogTable& table = Logs(std::max<mpfr_prec_t>(wl + 16, 384));
+  LogTable* table_or_null = Logs(wl + 16);
+  if (table_or_null == nullptr) {
+    mpfr_log(out, y, MPFR_RNDN);  // correctly rounded: |ln y| 2^-wl
+    *absolute_error =
+        (std::fabs(mpfr_get_d(out, MPFR_RNDN)) + 1.0) * std::exp2(-static_cast<double>(wl));
+    return true;
+  }
+  LogTable& table = *table_or_null;
   const long e = mpfr_get_exp(y) - 1;  // y = 2^e f, f in [1, 2)
   Scratch& sc = GetScratch();
   Real &f = sc.f, &c = sc.c, &num = sc.num, &den = sc.den, &u = sc.u, &u2 = sc.u2,
@@ -402,14 +465,14 @@ bool ReciprocalGammaStirling(mpfr_srcptr x, mpfr_ptr out, double* relative_error
   double log2_omitted = 0.0;
   for (int j = 1;; ++j) {
     if (j > 1.5 * yd || j > 400) return false;  // |b_{j+1} / b_j| / y^2 < 0.23: decreasing
-    StirlingTable& table = Stirling(std::max<mpfr_prec_t>(wl + 16, 320), j);
+    StirlingTable& table = Stirling(wl + 16, j);
     log2_omitted = table.log2_abs_b[j - 1] - (2.0 * j - 1.0) * log2_y;
     if (log2_omitted < -static_cast<double>(w) - 8.0) {
       m = j - 1;
       break;
     }
   }
-  StirlingTable& table = Stirling(std::max<mpfr_prec_t>(wl + 16, 320), m + 1);
+  StirlingTable& table = Stirling(wl + 16, m + 1);
   Real &log_y = sc.log_y, &l = sc.l, &t = sc.t, &s = sc.s;
   for (Real* v : {&log_y, &l, &t, &s}) mpfr_set_prec(v->get(), wl);
   double log_error = 0.0;
