@@ -13,8 +13,12 @@
 // long division with three quotient digits (relative error below u^2 in practice; counted
 // as 16u^2). Exp, Log and ReciprocalGamma compose these; their stated bounds are
 // first-order sums of the primitive bounds over the operations, weighted by the
-// magnitude of each intermediate, with a factor 2 to spare, and tests/verification/
-// double_double_test.cc checks them against MPFR at 256 bits over a dense sweep.
+// magnitude of each intermediate, with a factor 2 to spare (not a formal proof). They are
+// checked against mpmath references and the Gamma recurrence (tests/verification/
+// double_double_test.cc) and, through the series' coefficient hook, against mpfr_gamma for
+// the x >= 0.5 of a 420-point grid up to x ~ 2850 (mittag_leffler_multiprecision_test.cc).
+// In a 20000-point sweep against MPFR (-60 < x < e^13) the error of ReciprocalGamma stayed
+// below 1/20 of its bound.
 
 #include <cmath>
 #include <limits>
