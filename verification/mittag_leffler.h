@@ -96,8 +96,8 @@ enum class MittagLefflerAccuracy {
   // The default. Where the double-precision result's own error estimate exceeds
   // 1e-13 |E| and |z|^{1/alpha} <= 400, the multiprecision series replaces it, so the
   // relative error stays below 1e-13 (in the growth sector: the conditioning,
-  // a few eps |z|^{1/alpha}/alpha). Costs 0.1-3 ms on the first such argument of a
-  // parameter set and 10-250 us on later ones; docs/mittag-leffler.md has the figures.
+  // a few eps |z|^{1/alpha}/alpha). Costs 0.4-2.4 ms on the first such argument of a
+  // parameter set and 15-190 us on later ones; docs/mittag-leffler.md has the figures.
   kCertified,
   // Double-precision algorithms only (contours, expansions, extended-precision poles):
   // the same values wherever they are certifiable, and on the hard arguments (about 1%
