@@ -6,6 +6,7 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <sstream>
 #include <unordered_map>
 #include <utility>
@@ -216,6 +217,23 @@ ContourParameters OptimalParametersUnbounded(double phi_left, double p, double l
   if (!(n >= 1.0 && n < 1e6) || !(out.h > 0.0)) return ContourParameters{};
   out.n = static_cast<int>(n);
   return out;
+}
+
+// log(1 + i u)^2 = (log(1 + u^2), 2 atan u) at u = h k, k = 0..n: the shape of the
+// parabola s = mu (1 + i u)^2 in log form, independent of mu and of (alpha, beta, gamma).
+// Contours come in few shapes (the levels are on a grid), so one table per shape is kept
+// per thread: evaluators with new parameters, as for mixed arguments, reuse it.
+const std::vector<std::complex<double>>& ParabolaLogShape(double h, int n) {
+  thread_local std::map<std::pair<double, int>, std::vector<std::complex<double>>> shapes;
+  auto it = shapes.find({h, n});
+  if (it != shapes.end()) return it->second;
+  if (shapes.size() >= 256) shapes.clear();
+  std::vector<std::complex<double>> shape(n + 1);
+  for (int k = 0; k <= n; ++k) {
+    const double u = h * k;
+    shape[k] = {std::log1p(u * u), 2.0 * std::atan(u)};
+  }
+  return shapes.emplace(std::make_pair(h, n), std::move(shape)).first->second;
 }
 
 // Geometric grid for the singularity levels.
@@ -803,11 +821,12 @@ struct MittagLefflerEvaluator::Impl {
     const double log_mu = std::log(mu);
     const double power = integer_gamma ? alpha * m - beta : -beta;
     const double s_exponent = integer_gamma ? alpha : -alpha;
+    const std::vector<Complex>& shape = ParabolaLogShape(h, n);
     // The parabola is symmetric about the real axis and the parameters are real, so the
     // node at -u is the conjugate of the node at u: half the complex exponentials.
     for (int k = 0; k <= n; ++k) {
       const double u = h * k;
-      const Complex log_s(log_mu + std::log1p(u * u), 2.0 * std::atan(u));
+      const Complex log_s = log_mu + shape[k];
       const Complex s(mu * (1.0 - u * u), 2.0 * mu * u);
       const Complex jacobian = (h / kPi) * mu * Complex(1.0, u);
       contour->s_pow[k + n] = std::exp(s_exponent * log_s);
