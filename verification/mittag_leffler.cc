@@ -114,14 +114,15 @@ struct ContourParameters {
 // analyticity is balanced against the truncation error exp(mu (1 - (h n)^2)), and the
 // level of the right singularity is capped so that exp(mu) eps stays below the target
 // (round-off control, Sec. 3.3). f_bar is the amplification the singularities cause.
+// log_eps is the log of the working precision's unit round-off (kLogEps for double).
 ContourParameters OptimalParametersBounded(double phi_left, double phi_right, double p,
-                                           double q, double log_tolerance) {
+                                           double q, double log_tolerance, double log_eps) {
   constexpr double kSafety = 1.01;
   constexpr double kTiny = 1e-14;
   ContourParameters out;
-  const double f_max = std::exp(log_tolerance - kLogEps);
+  const double f_max = std::exp(log_tolerance - log_eps);
   const double sq_left = std::sqrt(phi_left);
-  const double threshold = 2.0 * std::sqrt(log_tolerance - kLogEps);
+  const double threshold = 2.0 * std::sqrt(log_tolerance - log_eps);
   const double sq_right = std::min(std::sqrt(phi_right), threshold - sq_left);
   if (!(sq_right > sq_left)) return out;
 
@@ -178,7 +179,7 @@ ContourParameters OptimalParametersBounded(double phi_left, double phi_right, do
 // round-off threshold if the singularity allows it; otherwise, unless
 // `allow_roundoff_growth`, the region is rejected.
 ContourParameters OptimalParametersUnbounded(double phi_left, double p, double log_tolerance,
-                                             bool allow_roundoff_growth) {
+                                             bool allow_roundoff_growth, double log_eps) {
   constexpr double kTiny = 1e-14;
   constexpr double kFMin = 1.0, kFMax = 10.0, kFTarget = 5.0;
   ContourParameters out;
@@ -199,14 +200,14 @@ ContourParameters OptimalParametersUnbounded(double phi_left, double p, double l
   }
   out.mu = sq_mu * sq_mu;
   out.h = (-3.0 * a - 2.0 + 2.0 * std::sqrt(1.0 + 12.0 * a)) / (4.0 - a) / n;
-  const double threshold = log_tolerance - kLogEps;
+  const double threshold = log_tolerance - log_eps;
   if (out.mu > threshold) {
     const double shift = p < kTiny ? 0.0 : std::pow(kFTarget, -1.0 / p) * std::sqrt(out.mu);
     const double phi_low = (shift + sq_phi) * (shift + sq_phi);
     if (phi_low < threshold) {
       // Lower the parabola to mu = threshold, still right of the singularity.
-      const double w = std::sqrt(kLogEps / (kLogEps - log_tolerance));
-      const double u = std::sqrt(-phi_low / kLogEps);
+      const double w = std::sqrt(log_eps / (log_eps - log_tolerance));
+      const double u = std::sqrt(-phi_low / log_eps);
       out.mu = threshold;
       n = std::ceil(w * log_tolerance / (2.0 * kPi * (u * w - 1.0)));
       out.h = w / n;
@@ -282,6 +283,9 @@ constexpr double kMultiprecisionTrigger = 1e-13;
 constexpr double kMultiprecisionMaxScaledModulus = 400.0;
 constexpr int kMultiprecisionMaxBits = 1024;
 constexpr int kMultiprecisionMaxTerms = 6000;
+// An evaluator tries the extended-precision contour before the multiprecision series for
+// this many fallbacks, and the series first after that (its coefficients are cached).
+constexpr int kExtendedContourFallbacks = 2;
 
 }  // namespace
 
@@ -304,6 +308,7 @@ const char* ToString(MittagLefflerMethod method) {
     case MittagLefflerMethod::kLaplace: return "laplace";
     case MittagLefflerMethod::kResidues: return "residues";
     case MittagLefflerMethod::kMultiprecisionSeries: return "multiprecision_series";
+    case MittagLefflerMethod::kLaplaceExtended: return "laplace_extended";
   }
   return "unknown";
 }
@@ -345,6 +350,7 @@ struct MittagLefflerEvaluator::Impl {
   // on the first value the double algorithms cannot certify.
   bool certified = true;
   std::unique_ptr<internal::MultiprecisionSeries> multiprecision;
+  int fallbacks = 0;  // values the double-precision algorithms could not certify
 
   std::unordered_map<std::uint64_t, Contour> contours;
   std::unordered_map<std::uint64_t, ContourParameters> parameter_cache;
@@ -716,8 +722,12 @@ struct MittagLefflerEvaluator::Impl {
 
   // Parameters of region j (between level j and j+1; level 0 is the origin, level i > 0
   // is poles[i-1]). The levels are rounded to the grid towards the inside of the region.
-  Region RegionParameters(std::size_t j, int relax, double log_tolerance, bool force_growth) {
+  // log_eps other than kLogEps (the extended-precision contour) is never cached: its
+  // tolerance is set per argument.
+  Region RegionParameters(std::size_t j, int relax, double log_tolerance, bool force_growth,
+                          double log_eps = kLogEps) {
     Region region;
+    region.cacheable = log_eps == kLogEps;
     region.first_pole_right = j;
     region.log_tolerance = log_tolerance;
     const bool unbounded = j == poles.size();
@@ -734,8 +744,9 @@ struct MittagLefflerEvaluator::Impl {
       right_index = GridIndexDown(exact_right);
       right = GridValue(right_index);
     }
-    if (!(left < right)) {
-      // The cell is too narrow for the grid: exact levels, not cached.
+    if (!(left < right) || !region.cacheable) {
+      // The cell is too narrow for the grid, or the parameters are not for the cache:
+      // exact levels.
       region.cacheable = false;
       left = exact_left;
       right = exact_right;
@@ -757,9 +768,11 @@ struct MittagLefflerEvaluator::Impl {
     }
     const double p = j == 0 ? origin_strength : gamma;
     if (unbounded) {
-      region.parameters = OptimalParametersUnbounded(left, p, log_tolerance, force_growth);
+      region.parameters =
+          OptimalParametersUnbounded(left, p, log_tolerance, force_growth, log_eps);
     } else {
-      region.parameters = OptimalParametersBounded(left, right, p, gamma, log_tolerance);
+      region.parameters =
+          OptimalParametersBounded(left, right, p, gamma, log_tolerance, log_eps);
     }
     if (region.cacheable) {
       if (parameter_cache.size() > 8 * kMaxCachedContours) parameter_cache.clear();
@@ -771,12 +784,13 @@ struct MittagLefflerEvaluator::Impl {
   // Region j if it is admissible (it starts left of the round-off threshold, is not empty,
   // and has usable parameters). For non-integer gamma the singularities are branch points,
   // so only the region right of all of them (j = poles.size()) qualifies.
-  bool AdmissibleRegion(std::size_t j, int relax, double log_tolerance, Region* region) {
+  bool AdmissibleRegion(std::size_t j, int relax, double log_tolerance, Region* region,
+                        double log_eps = kLogEps) {
     if (!integer_gamma && j < poles.size()) return false;
     const double left = j == 0 ? 0.0 : poles[j - 1].phi;
     const double right = j == poles.size() ? kInf : poles[j].phi;
-    if (!(left < log_tolerance - kLogEps) || !(left < right)) return false;
-    *region = RegionParameters(j, relax, log_tolerance, false);
+    if (!(left < log_tolerance - log_eps) || !(left < right)) return false;
+    *region = RegionParameters(j, relax, log_tolerance, false, log_eps);
     return region->parameters.usable();
   }
 
@@ -1016,6 +1030,123 @@ struct MittagLefflerEvaluator::Impl {
                                MittagLefflerMethod::kLaplace, contour_error);
   }
 
+  // ---- Laplace inversion in extended precision ---------------------------------------
+  // Where the double-precision contour cannot certify 1e-13 |E|, the cause is mostly
+  // cancellation: sum |terms| (and the residues) exceed |E| by 1e2-1e4, and Garrappa's
+  // tolerance is relative to that scale, not to |E|. In x87 long double (eps 2^-64, 2048x
+  // smaller) the same contour family can aim at a tolerance relative to |E|: the round-off
+  // threshold exp(mu) eps < tolerance moves by log 2048. Nodes, sum, residues and their
+  // combination are all long double; the estimate decides whether the value is kept.
+  // Integer gamma only (the residues of branch points have no closed form); ~20-40 us
+  // against 0.4-2.4 ms for the multiprecision series on a parameter set's first call.
+  bool LaplaceExtended(Complex z, const MittagLefflerResult& double_result,
+                       MittagLefflerResult* out) {
+    using Real = long double;
+    using ComplexX = std::complex<long double>;
+    constexpr double kLogEpsExtended = -44.3614195558365;  // log(2^-64)
+    constexpr Real kEpsExtended = 1.0842021724855044340e-19L;
+    if (!integer_gamma) return false;
+    const double magnitude = std::abs(double_result.value);
+    if (!(magnitude > 0.0) || !std::isfinite(double_result.error_estimate)) return false;
+    // How far the double pass cancelled: its estimate is about 2 eps sum|terms|.
+    const double cancellation =
+        std::max(1.0, double_result.error_estimate / (2.0 * kEps * magnitude));
+    // Aim the quadrature at 5e-15 |E|: Garrappa's tolerance is relative to the scale
+    // sum|terms| ~ cancellation |E|, and 5e-15 leaves room inside the 1e-13 to certify.
+    const double log_tolerance =
+        std::max(std::log(5e-15 / cancellation), kLogEpsExtended + 2.0);
+    FindPoles(z, false);
+    Region region;
+    bool found = false;
+    for (std::size_t j = 0; j <= poles.size(); ++j) {
+      Region candidate;
+      if (!AdmissibleRegion(j, 0, log_tolerance, &candidate, kLogEpsExtended) ||
+          candidate.parameters.n > 4 * kMaxHalfNodes || candidate.parameters.mu > 600.0) {
+        continue;
+      }
+      if (!found || candidate.parameters.n < region.parameters.n) {
+        region = candidate;
+        found = true;
+      }
+    }
+    if (!found) return false;
+    const Real mu = region.parameters.mu;
+    const Real log_mu = logl(mu);
+    const Real power = alpha * m - beta;
+    const ComplexX zx(z.real(), z.imag());
+    // The rule with step h on nodes -n..n, and its error estimate as in LaplaceInRegion.
+    auto rule = [&](Real h, int n, ComplexX* sum, Real* discretisation, Real* error) {
+      ComplexX even_sum = 0.0L;
+      Real l1 = 0.0L, end_terms = 0.0L, next_to_end = 0.0L;
+      *sum = 0.0L;
+      // Nodes at -u are the conjugates of those at u (real parameters): half the
+      // transcendentals.
+      for (int k = 0; k <= n; ++k) {
+        const Real u = h * k;
+        const ComplexX log_s(log_mu + log1pl(u * u), 2.0L * atanl(u));
+        const ComplexX s(mu * (1.0L - u * u), 2.0L * mu * u);
+        const ComplexX jacobian = (h / static_cast<Real>(kPi)) * mu * ComplexX(1.0L, u);
+        const ComplexX weight = jacobian * std::exp(s + power * log_s);
+        const ComplexX s_pow = std::exp(static_cast<Real>(alpha) * log_s);
+        for (int sign : {1, -1}) {
+          if (k == 0 && sign < 0) break;
+          const ComplexX denominator = (sign > 0 ? s_pow : std::conj(s_pow)) - zx;
+          ComplexX term = sign > 0 ? weight : std::conj(weight);
+          for (int i = 0; i < m; ++i) term /= denominator;
+          *sum += term;
+          if ((k & 1) == 0) even_sum += term;
+          const Real abs_term = std::abs(term);
+          l1 += abs_term;
+          if (k == n) end_terms += abs_term;
+          if (k == n - 1) next_to_end += abs_term;
+        }
+      }
+      *discretisation = l1 > 0.0L ? std::norm(*sum - 2.0L * even_sum) / l1 : 0.0L;
+      const Real truncation = next_to_end > end_terms
+                                  ? end_terms * (end_terms / next_to_end) /
+                                        (1.0L - end_terms / next_to_end)
+                                  : end_terms;
+      *error = 2.0L * kEpsExtended * l1 +
+               std::max({static_cast<Real>(std::exp(log_tolerance)) * std::abs(*sum),
+                         *discretisation, truncation});
+    };
+    // Garrappa's step comes from the strip of analyticity the singularity analysis
+    // predicts; where the step-2h comparison says the rule is still discretisation-bound
+    // (beta < 0, say, near the tolerance floor), the step is halved over the same range.
+    ComplexX sum;
+    Real discretisation, error;
+    Real h = region.parameters.h;
+    int n = region.parameters.n;
+    rule(h, n, &sum, &discretisation, &error);
+    for (int refine = 0; refine < 2 && discretisation > 1e-15L * magnitude; ++refine) {
+      h /= 2.0L;
+      n *= 2;
+      rule(h, n, &sum, &discretisation, &error);
+    }
+    // Residues of the poles right of the contour, from the extended-precision pole.
+    const double log_term = std::abs(std::log(std::abs(z))) / alpha + 2.0;
+    for (std::size_t i = region.first_pole_right; i < poles.size(); ++i) {
+      const ComplexX pole = ExtendedPole(z, alpha, poles[i].branch);
+      if (!(std::abs(pole.real()) < 11000.0L)) return false;
+      ComplexX poly = 0.0L;
+      for (std::size_t j = residue_coefficients.size(); j-- > 0;) {
+        poly = poly * pole + static_cast<Real>(residue_coefficients[j]);
+      }
+      const ComplexX residue =
+          std::exp(pole + static_cast<Real>(residue_exponent) * std::log(pole)) * poly;
+      sum += residue;
+      error += std::abs(residue) * kEpsExtended * (4.0L + std::abs(pole) * log_term);
+    }
+    const Complex value(static_cast<double>(sum.real()), static_cast<double>(sum.imag()));
+    if (!std::isfinite(value.real()) || !std::isfinite(value.imag())) return false;
+    out->value = value;
+    out->error_estimate = static_cast<double>(error) + kEps * std::abs(value);
+    out->method = MittagLefflerMethod::kLaplaceExtended;
+    out->status = MittagLefflerStatus::kOk;
+    out->message.clear();
+    return true;
+  }
+
   MittagLefflerResult ResidueSum(Complex z) {
     FindPoles(z, true);
     return CombineWithResidues(z, {}, 0, MittagLefflerMethod::kResidues, 0.0);
@@ -1122,7 +1253,23 @@ struct MittagLefflerEvaluator::Impl {
     }
     if (certified && result.status != MittagLefflerStatus::kOverflow &&
         !(result.error_estimate <= kMultiprecisionTrigger * std::abs(result.value))) {
-      MultiprecisionFallback(z, &result);
+      // The extended contour first, while the series has no cached coefficients: it costs
+      // 30-300 us, the series' first call 0.4-2.4 ms, but a cached series call 15-190 us,
+      // so an evaluator that keeps falling back (a time grid through zeros of E) turns to
+      // the series after its first few.
+      const bool series_first = ++fallbacks > kExtendedContourFallbacks;
+      if (series_first) MultiprecisionFallback(z, &result);
+      if (!(result.error_estimate <= kMultiprecisionTrigger * std::abs(result.value))) {
+        MittagLefflerResult extended;
+        if (LaplaceExtended(z, result, &extended) &&
+            extended.error_estimate < result.error_estimate) {
+          result = extended;
+        }
+      }
+      if (!series_first &&
+          !(result.error_estimate <= kMultiprecisionTrigger * std::abs(result.value))) {
+        MultiprecisionFallback(z, &result);
+      }
     }
     // Real parameters and real z: the series has real coefficients, so the value is real;
     // the imaginary part is round-off of complex residues (e.g. polar(r, pi)).

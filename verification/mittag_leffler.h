@@ -76,6 +76,7 @@ enum class MittagLefflerMethod {
   kLaplace,       // Garrappa's optimal parabolic contour (+ residues)
   kResidues,      // rational Laplace transform: exact residue sum
   kMultiprecisionSeries,  // Taylor series in MPFR/MPC at a precision set by its cancellation
+  kLaplaceExtended,       // the contour in x87 long double, tolerance relative to |E|
 };
 const char* ToString(MittagLefflerMethod method);
 

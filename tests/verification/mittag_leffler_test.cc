@@ -25,6 +25,7 @@
 #include <gtest/gtest.h>
 
 #include "verification/mittag_leffler.h"
+#include "verification/mittag_leffler_multiprecision.h"
 
 namespace frode {
 namespace {
@@ -282,6 +283,33 @@ TEST(MittagLeffler, ResiduesThatCancelKeepRelativeAccuracy) {
     const double expected = static_cast<double>(reference);
     EXPECT_LE(std::abs(MittagLeffler(2.0, 1.0, -x) - expected), 4.0 * kEps * std::abs(expected))
         << x << " cos(sqrt x) = " << expected;
+  }
+}
+
+// Arguments whose double-precision contour cancels (sum|terms| 1e2-1e3 |E|, typical of
+// beta = -1 and beta = alpha near the negative axis): the certified mode takes the contour
+// in extended precision, whose value must agree with the independent multiprecision series
+// to a few eps, while the double-precision mode says it cannot certify 1e-13.
+TEST(MittagLeffler, ExtendedPrecisionContourAgreesWithTheMultiprecisionSeries) {
+  struct Case {
+    double alpha, beta;
+    Complex z;
+  };
+  for (const Case& c : {Case{1.2, -1.0, {-57.0, 0.0}}, Case{1.111, 1.111, {-63.2, 0.0}},
+                        Case{0.926, 0.926, {-14.9, 0.0}},
+                        Case{1.016, 1.016, std::polar(28.6, 0.732 * kPi)}}) {
+    const MittagLefflerResult fast = MittagLefflerWithStatus(
+        c.alpha, c.beta, 1.0, c.z, MittagLefflerAccuracy::kDoublePrecision);
+    EXPECT_GT(fast.error_estimate, 1e-13 * std::abs(fast.value)) << c.alpha << " " << c.z;
+    MittagLefflerEvaluator evaluator(c.alpha, c.beta);
+    const MittagLefflerResult certified = evaluator.Evaluate(c.z);
+    EXPECT_EQ(certified.method, MittagLefflerMethod::kLaplaceExtended) << c.alpha << " " << c.z;
+    EXPECT_LE(certified.error_estimate, 1e-13 * std::abs(certified.value));
+    internal::MultiprecisionSeries series(c.alpha, c.beta, 1.0);
+    const internal::MultiprecisionSeriesResult reference = series.Evaluate(c.z);
+    ASSERT_TRUE(reference.ok) << reference.message;
+    EXPECT_LE(std::abs(certified.value - reference.value), 8.0 * kEps * std::abs(reference.value))
+        << c.alpha << " " << c.z << " " << certified.value << " vs " << reference.value;
   }
 }
 
