@@ -24,9 +24,10 @@
 //  * alpha in {1, 2}, integer gamma and alpha gamma - beta a nonnegative integer: the
 //    Laplace transform is rational and the value is exactly the sum of its residues;
 //  * where the chosen double-precision result's own error estimate exceeds 1e-13 |E|
-//    (near-cancelling parts, branch points of non-integer gamma) and |z|^{1/alpha} <= 400:
-//    the Taylor series in multiprecision arithmetic (GNU MPC/MPFR), its working precision
-//    raised by its own cancellation.
+//    (near-cancelling parts, branch points of non-integer gamma): the contour in x87
+//    extended precision with a tolerance relative to |E| (integer gamma), then, for
+//    |z|^{1/alpha} <= 400, the Taylor series in multiprecision arithmetic (GNU MPC/MPFR),
+//    its working precision raised by its own cancellation.
 // The target accuracy is Garrappa's, |E - E~| <= 1e-15 (1 + |E|), with relative accuracy
 // close to the conditioning of the function wherever the magnitude allows it.
 //
@@ -95,10 +96,11 @@ struct MittagLefflerResult {
 // How far an evaluation goes to make its value accurate.
 enum class MittagLefflerAccuracy {
   // The default. Where the double-precision result's own error estimate exceeds
-  // 1e-13 |E| and |z|^{1/alpha} <= 400, the multiprecision series replaces it, so the
-  // relative error stays below 1e-13 (in the growth sector: the conditioning,
-  // a few eps |z|^{1/alpha}/alpha). Costs 0.4-2.4 ms on the first such argument of a
-  // parameter set and 15-190 us on later ones; docs/mittag-leffler.md has the figures.
+  // 1e-13 |E|, the contour in extended precision (integer gamma, 25-130 us) and then,
+  // for |z|^{1/alpha} <= 400, the multiprecision series (0.4-2.4 ms on the first such
+  // argument of a parameter set, 15-190 us on later ones) replace it, so the relative
+  // error stays below 1e-13 (in the growth sector: the conditioning, a few
+  // eps |z|^{1/alpha}/alpha). docs/mittag-leffler.md has the figures.
   kCertified,
   // Double-precision algorithms only (contours, expansions, extended-precision poles):
   // the same values wherever they are certifiable, and on the hard arguments (about 1%
