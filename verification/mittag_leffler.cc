@@ -237,6 +237,36 @@ const std::vector<std::complex<double>>& ParabolaLogShape(double h, int n) {
   return shapes.emplace(std::make_pair(h, n), std::move(shape)).first->second;
 }
 
+// A trapezoidal contour sum with what its error estimate needs: the sum of |terms|, the
+// scale of its round-off (near-cancelling terms round alike, so the sum and not the
+// root-sum-square of |terms|: measured against the reference, the error stays below
+// ~1.6 eps sum|terms|); the rule with step 2h (the even nodes), whose difference from the
+// full rule measures the discretisation error, which falls like exp(-2 pi d / h), so the
+// step-h error is about the square of the step-2h error over the scale; and the last two
+// terms at each end, whose ratio bounds the terms left out (they decay like exp(-mu u^2),
+// each ratio smaller than the one before). Garrappa's parameters aim at a tolerance
+// relative to the integrand's scale, not to a value that is small beside it, so these
+// measures are taken as well. Real is double or, for the extended contour, long double.
+template <typename Real>
+struct ContourRule {
+  std::complex<Real> sum;
+  std::complex<Real> coarse_sum;  // step 2h
+  Real l1 = 0;
+  Real end_terms = 0;          // |t_n| (+ |t_-n|)
+  Real next_to_end_terms = 0;  // |t_{n-1}| (+ |t_{1-n}|); none for n = 1
+
+  Real Discretisation() const { return l1 > 0 ? std::norm(sum - coarse_sum) / l1 : Real(0); }
+  Real Truncation() const {
+    if (!(next_to_end_terms > end_terms)) return end_terms;
+    const Real ratio = end_terms / next_to_end_terms;
+    return end_terms * ratio / (1 - ratio);
+  }
+  // Round-off at unit round-off eps plus the largest of the quadrature measures.
+  Real Error(Real eps, Real tolerance) const {
+    return 2 * eps * l1 + std::max({tolerance * std::abs(sum), Discretisation(), Truncation()});
+  }
+};
+
 // Geometric grid for the singularity levels.
 int GridIndexDown(double phi) {
   return static_cast<int>(std::floor(kGridPerOctave * std::log2(phi)));
@@ -863,26 +893,8 @@ struct MittagLefflerEvaluator::Impl {
     return *scratch;
   }
 
-  // The trapezoidal rule (times exp(-shift)) with what its error estimate needs: the sum
-  // of |terms|, the scale of its round-off; the rule with step 2h (the even nodes), whose
-  // difference from the full rule measures the discretisation error; and the last two
-  // terms at each end, whose ratio bounds the terms left out (they decay like
-  // exp(-mu u^2), each ratio smaller than the one before).
-  struct ContourSumResult {
-    Complex sum;
-    Complex coarse_sum;  // step 2h
-    double l1 = 0.0;
-    double end_terms = 0.0;         // |t_n| (+ |t_-n|)
-    double next_to_end_terms = 0.0;  // |t_{n-1}| (+ |t_{1-n}|)
-
-    double Truncation() const {
-      if (!(next_to_end_terms > end_terms)) return end_terms;
-      const double ratio = end_terms / next_to_end_terms;
-      return end_terms * ratio / (1.0 - ratio);
-    }
-  };
-
-  ContourSumResult ContourSum(const Contour& contour, Complex z) const {
+  // The trapezoidal rule on a cached contour (times exp(-shift)), with its error measures.
+  ContourRule<double> ContourSum(const Contour& contour, Complex z) const {
     const int n = contour.parameters.n;
     const Complex* sp = contour.s_pow.data() + n;
     const Complex* w = contour.weight.data() + n;
@@ -904,7 +916,7 @@ struct MittagLefflerEvaluator::Impl {
       // singularities since the cuts are the segments from 0 to each singularity.
       return w[k] * std::exp(-gamma * std::log(1.0 - z * sp[k]));
     };
-    ContourSumResult out;
+    ContourRule<double> out;
     if (real_z) {
       const Complex t0 = term(0);
       re = even_re = t0.real();
@@ -1010,22 +1022,9 @@ struct MittagLefflerEvaluator::Impl {
   MittagLefflerResult LaplaceInRegion(Complex z, const Region& region) {
     Contour scratch;
     const Contour& contour = GetContour(region, &scratch);
-    const ContourSumResult rule = ContourSum(contour, z);
-    // Round-off: each term is rounded at about eps relative to itself, and near-cancelling
-    // terms round alike, so the sum of |terms| (not their root-sum-square) is the scale;
-    // measured against the reference, the error stays below ~1.6 eps sum|terms|.
-    // Quadrature: the optimal parameters aim at the tolerance relative to the value
-    // (Garrappa 2015, Sec. 3), but their bounds are relative to the integrand's scale, not
-    // to a value that is small beside it. The rule itself says more: the discretisation
-    // error falls like exp(-2 pi d / h), so the step-h error is about the square of the
-    // step-2h error over the scale; the end terms bound the truncation.
-    // (n = 1 has no next-to-end term: Truncation() then takes the end terms whole.)
-    const double discretisation =
-        rule.l1 > 0.0 ? std::norm(rule.sum - rule.coarse_sum) / rule.l1 : 0.0;
-    const double quadrature = std::max({std::exp(contour.log_tolerance) * std::abs(rule.sum),
-                                        discretisation, rule.Truncation()});
+    const ContourRule<double> rule = ContourSum(contour, z);
     const double contour_error =
-        Magnitude({2.0 * kEps * rule.l1 + quadrature, contour.shift});
+        Magnitude({rule.Error(kEps, std::exp(contour.log_tolerance)), contour.shift});
     return CombineWithResidues(z, {{rule.sum, contour.shift}}, region.first_pole_right,
                                MittagLefflerMethod::kLaplace, contour_error);
   }
@@ -1074,13 +1073,11 @@ struct MittagLefflerEvaluator::Impl {
     const Real log_mu = logl(mu);
     const Real power = alpha * m - beta;
     const ComplexX zx(z.real(), z.imag());
-    // The rule with step h on nodes -n..n, and its error estimate as in LaplaceInRegion.
-    auto rule = [&](Real h, int n, ComplexX* sum, Real* discretisation, Real* error) {
+    // The rule with step h on nodes -n..n (the nodes at -u are the conjugates of those at
+    // u: half the transcendentals).
+    auto rule = [&](Real h, int n) {
+      ContourRule<Real> out;
       ComplexX even_sum = 0.0L;
-      Real l1 = 0.0L, end_terms = 0.0L, next_to_end = 0.0L;
-      *sum = 0.0L;
-      // Nodes at -u are the conjugates of those at u (real parameters): half the
-      // transcendentals.
       for (int k = 0; k <= n; ++k) {
         const Real u = h * k;
         const ComplexX log_s(log_mu + log1pl(u * u), 2.0L * atanl(u));
@@ -1093,36 +1090,30 @@ struct MittagLefflerEvaluator::Impl {
           const ComplexX denominator = (sign > 0 ? s_pow : std::conj(s_pow)) - zx;
           ComplexX term = sign > 0 ? weight : std::conj(weight);
           for (int i = 0; i < m; ++i) term /= denominator;
-          *sum += term;
+          out.sum += term;
           if ((k & 1) == 0) even_sum += term;
           const Real abs_term = std::abs(term);
-          l1 += abs_term;
-          if (k == n) end_terms += abs_term;
-          if (k == n - 1) next_to_end += abs_term;
+          out.l1 += abs_term;
+          if (k == n) out.end_terms += abs_term;
+          if (k == n - 1) out.next_to_end_terms += abs_term;
         }
       }
-      *discretisation = l1 > 0.0L ? std::norm(*sum - 2.0L * even_sum) / l1 : 0.0L;
-      const Real truncation = next_to_end > end_terms
-                                  ? end_terms * (end_terms / next_to_end) /
-                                        (1.0L - end_terms / next_to_end)
-                                  : end_terms;
-      *error = 2.0L * kEpsExtended * l1 +
-               std::max({static_cast<Real>(std::exp(log_tolerance)) * std::abs(*sum),
-                         *discretisation, truncation});
+      out.coarse_sum = 2.0L * even_sum;
+      return out;
     };
     // Garrappa's step comes from the strip of analyticity the singularity analysis
     // predicts; where the step-2h comparison says the rule is still discretisation-bound
     // (beta < 0, say, near the tolerance floor), the step is halved over the same range.
-    ComplexX sum;
-    Real discretisation, error;
     Real h = region.parameters.h;
     int n = region.parameters.n;
-    rule(h, n, &sum, &discretisation, &error);
-    for (int refine = 0; refine < 2 && discretisation > 1e-15L * magnitude; ++refine) {
+    ContourRule<Real> contour = rule(h, n);
+    for (int refine = 0; refine < 2 && contour.Discretisation() > 1e-15L * magnitude; ++refine) {
       h /= 2.0L;
       n *= 2;
-      rule(h, n, &sum, &discretisation, &error);
+      contour = rule(h, n);
     }
+    ComplexX sum = contour.sum;
+    Real error = contour.Error(kEpsExtended, static_cast<Real>(std::exp(log_tolerance)));
     // Residues of the poles right of the contour, from the extended-precision pole.
     const double log_term = std::abs(std::log(std::abs(z))) / alpha + 2.0;
     for (std::size_t i = region.first_pole_right; i < poles.size(); ++i) {
