@@ -429,10 +429,13 @@ struct MittagLefflerEvaluator::Impl {
     return r;
   }
 
-  Complex ResiduePolynomial(Complex s) const {
-    Complex poly = 0.0;
+  // sum_j c_j s^j, in the precision of s (double, or long double for the extended contour).
+  template <typename ComplexT>
+  ComplexT ResiduePolynomial(ComplexT s) const {
+    using RealT = typename ComplexT::value_type;
+    ComplexT poly = 0;
     for (std::size_t j = residue_coefficients.size(); j-- > 0;) {
-      poly = poly * s + residue_coefficients[j];
+      poly = poly * s + static_cast<RealT>(residue_coefficients[j]);
     }
     return poly;
   }
@@ -1119,12 +1122,9 @@ struct MittagLefflerEvaluator::Impl {
     for (std::size_t i = region.first_pole_right; i < poles.size(); ++i) {
       const ComplexX pole = ExtendedPole(z, alpha, poles[i].branch);
       if (!(std::abs(pole.real()) < 11000.0L)) return false;
-      ComplexX poly = 0.0L;
-      for (std::size_t j = residue_coefficients.size(); j-- > 0;) {
-        poly = poly * pole + static_cast<Real>(residue_coefficients[j]);
-      }
       const ComplexX residue =
-          std::exp(pole + static_cast<Real>(residue_exponent) * std::log(pole)) * poly;
+          std::exp(pole + static_cast<Real>(residue_exponent) * std::log(pole)) *
+          ResiduePolynomial(pole);
       sum += residue;
       error += std::abs(residue) * kEpsExtended * (4.0L + std::abs(pole) * log_term);
     }
