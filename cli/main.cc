@@ -8,6 +8,7 @@
 #include <iostream>
 #include <vector>
 
+#include "frode/cli/cli_modules.h"
 #include "frode/cli/command.h"
 #include "frode/cli/common.h"
 
@@ -15,6 +16,7 @@ namespace frode::cli {
 namespace {
 
 struct Registered {
+  std::string name;
   int order;
   CommandSetup setup;
 };
@@ -77,8 +79,8 @@ std::string UnknownSubcommand(const CLI::App& app, int argc, char** argv) {
 
 }  // namespace
 
-bool RegisterCommand(int order, CommandSetup setup) {
-  Registry().push_back({order, std::move(setup)});
+bool RegisterCommand(const char* name, int order, CommandSetup setup) {
+  Registry().push_back({name, order, std::move(setup)});
   return true;
 }
 
@@ -89,6 +91,13 @@ int RunMain(int argc, char** argv) {
   app.require_subcommand(1);
   app.set_version_flag("--version", std::string("frode ") + FRODE_VERSION);
 
+  // The commands in modules register themselves when their module is loaded.
+  std::vector<std::string> registered;
+  for (const Registered& r : Registry()) registered.push_back(r.name);
+  if (std::string error; !LoadModulesForCommandLine(argc, argv, registered, &error)) {
+    std::cerr << "frode: error: " << EscapeForTerminal(error) << "\n";
+    return kExitUsage;
+  }
   std::sort(Registry().begin(), Registry().end(),
             [](const Registered& a, const Registered& b) { return a.order < b.order; });
   std::vector<std::pair<CLI::App*, CommandAction>> actions;

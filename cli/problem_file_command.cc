@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <regex>
 
+#include "frode/cli/cli_modules.h"
 #include "frode/cli/command.h"
 #include "frode/cli/common.h"
 
@@ -72,7 +73,7 @@ int PrepareProblemFile(const std::string& command, CLI::App* sub, ProblemFileArg
     options.parameters.push_back(param);
   }
   if (flags.T && Given(sub, "--T")) options.T = *flags.T;
-  auto file = LoadProblemFile(args->path, options, &error);
+  auto file = LoadProblemFileThroughModule(args->path, options, &error);
   if (!file) return Fail(command, error, kExitUsage);
   if (file->has_delay() && !flags.accepts_delay)
     return Fail(command, args->path + ": the file has lagged states (a delay equation); frode " +

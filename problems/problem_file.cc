@@ -37,19 +37,6 @@ std::optional<ProblemFileJacobian> ProblemFileJacobianFromString(const std::stri
   return std::nullopt;
 }
 
-Solution Solve(const ProblemFile& file, const SolverOptions& options) {
-  return file.delay ? Solve(*file.delay, options) : Solve(file.problem, options);
-}
-
-CatalogProblem ProblemFile::ToCatalogProblem() const {
-  CatalogProblem c;
-  c.problem = problem;
-  c.exact = exact;
-  c.regularity = regularity;
-  c.description = description;
-  return c;
-}
-
 namespace {
 
 using problems::Expression;

@@ -40,6 +40,7 @@
 #include "frode/solvers/regularity.h"
 #include "frode/solvers/scheme_type.h"
 #include "frode/solvers/solution.h"
+#include "frode/solvers/solve.h"
 #include "frode/verification/problem_catalog.h"
 
 namespace frode {
@@ -122,12 +123,23 @@ struct ProblemFile {
   // The problem with its exact solution and regularity, for the verification library
   // (convergence studies, RunVerification, RunCrossCheck). exact stays empty for
   // `exact: none`. Not for a file with lagged states (its `problem` cannot be solved).
-  CatalogProblem ToCatalogProblem() const;
+  // Inline, as Solve(ProblemFile) below: the frode executable uses a loaded file without
+  // linking this library (GiNaC), which it loads only for --problem-file (cli/cli_modules.h).
+  CatalogProblem ToCatalogProblem() const {
+    CatalogProblem c;
+    c.problem = problem;
+    c.exact = exact;
+    c.regularity = regularity;
+    c.description = description;
+    return c;
+  }
 };
 
 // Solves the file's problem: Solve(*file.delay, options) for a file with lagged states,
 // Solve(file.problem, options) otherwise, with every promise of those (never throws).
-Solution Solve(const ProblemFile& file, const SolverOptions& options);
+inline Solution Solve(const ProblemFile& file, const SolverOptions& options) {
+  return file.delay ? Solve(*file.delay, options) : Solve(file.problem, options);
+}
 
 // Reads and compiles the problem file at `path`. On failure returns nullopt and *error
 // names the file, the key path (states[1].rhs) and, for an expression, the column, e.g.
