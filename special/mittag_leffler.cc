@@ -614,9 +614,12 @@ struct MittagLefflerEvaluator::Impl {
       sum += term;
       const double abs_term = std::abs(term.real()) + std::abs(term.imag());
       abs_sum += abs_term;
-      // Stop once the terms are negligible and past the hump of (gamma)_k / Gamma.
+      // Stop once the terms are negligible and past the hump of (gamma)_k / Gamma. On the
+      // real axis |sum| is |Re sum| without the hypot (hypot(x, 0) = |x| exactly, C11
+      // F.10.4.3): a third of the cost of an exact solution's grid (issue 21).
       const double x = alpha * k + beta;
-      if (abs_term <= 0.25 * kEps * std::abs(sum) && x > 1.0 && k > gamma) {
+      const double abs_sum_now = sum.imag() == 0.0 ? std::abs(sum.real()) : std::abs(sum);
+      if (abs_term <= 0.25 * kEps * abs_sum_now && x > 1.0 && k > gamma) {
         if (++small_in_a_row >= 2) break;
       } else {
         small_in_a_row = 0;
