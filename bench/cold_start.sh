@@ -7,9 +7,14 @@
 #     and CPU (user + sys from getrusage, microseconds; a loaded machine inflates it far
 #     less than wall);
 #   - the same for `frode --version`, the process start alone (loader, static init, CLI);
-# with the machine load (uptime) before and after. Builds nothing.
+# with the machine load (uptime) before and after, and the shared libraries the executable
+# loads (ldd). With CALLGRIND=1 it also counts the instructions of one `frode --version` and
+# one solve under valgrind's callgrind (user space, dynamic loader included): unlike times,
+# these counts are the same on a loaded machine, so before/after comparisons hold at any
+# load (the solve takes ~15 s under valgrind). Builds nothing.
 #
 #   bench/cold_start.sh BUILD_DIR [RUNS] [extra `frode solve` flags...]
+#   CALLGRIND=1 bench/cold_start.sh BUILD_DIR [RUNS] [flags...]
 #
 # e.g. `bench/cold_start.sh build 21 --no-error-max`, or with FRODE_FFTW_WISDOM= (empty) in
 # the environment to measure the process without the build's FFTW wisdom (plain
@@ -60,4 +65,12 @@ print(f"  frode solve process           median {1e3 * med(solves, 1):7.1f} ms wa
 print(f"  frode --version (start only)  median {1e3 * med(start_only, 0):7.1f} ms wall, "
       f"{1e3 * med(start_only, 1):6.1f} ms CPU")
 EOF
+echo "shared libraries loaded by frode (ldd): $(ldd "$frode" | wc -l)"
+if [[ "${CALLGRIND:-0}" == 1 ]]; then
+  count() { valgrind --tool=callgrind --callgrind-out-file=/dev/null "$@" 2>&1 >/dev/null |
+            sed -n 's/.*Collected : //p'; }
+  echo "instructions (callgrind): frode --version $(count "$frode" --version), frode solve" \
+       "$(count "$frode" solve --problem relaxation --alpha 0.5 --scheme abm --history fft \
+              --h 2^-16 --json "$@")"
+fi
 echo "load after:  $(uptime)"

@@ -4,6 +4,8 @@
 #   P/lib/libfrode_<component>.so.0.2.0    (SONAME libfrode_<component>.so.0.2)
 #   P/include/frode/<folder>/<header>.h    (the spelling of the source tree)
 #   P/bin/frode                            (RUNPATH $ORIGIN/../lib: relocatable)
+#   P/lib/frode/libfrode_cli_*.so          the command's modules (RUNPATH $ORIGIN/..), loaded by
+#                                          bin/frode from ../lib/frode (cli/CMakeLists.txt)
 #   P/lib/cmake/frode/frodeConfig.cmake, frodeConfigVersion.cmake, frodeTargets.cmake
 #   P/lib/pkgconfig/frode.pc               (solvers + special, shared builds, for non-CMake builds)
 

@@ -61,6 +61,9 @@ if(TARGET frode_cli_tests)
   target_include_directories(frode_cli_tests PRIVATE ${FRODE_INCLUDE_ROOT})
   target_compile_definitions(frode_cli_tests PRIVATE FRODE_BINARY="$<TARGET_FILE:frode>"
                              FRODE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  # A shared build splits the command into a light executable and modules (cli/CMakeLists.txt).
+  target_compile_definitions(frode_cli_tests PRIVATE
+                             FRODE_CLI_HAS_MODULES=$<BOOL:${BUILD_SHARED_LIBS}>)
 endif()
 
 # The installed package, used as a user would: install to a temporary prefix and build

@@ -58,6 +58,13 @@ if(MODE STREQUAL "full")
   if(NOT RUN_OUTPUT MATCHES "frode 0\\.2\\.0")
     message(FATAL_ERROR "installed frode --version printed: ${RUN_OUTPUT}")
   endif()
+  # Its modules (cli/cli_modules.h), found in P/lib/frode relative to the command, with the
+  # installed libraries they need through their own RUNPATH.
+  if(SHARED)
+    run(${CMAKE_COMMAND} -E env --unset=FRODE_CLI_MODULE_DIR ${prefix}/bin/frode sweep --list)
+    run(${CMAKE_COMMAND} -E env --unset=FRODE_CLI_MODULE_DIR ${prefix}/bin/frode solve
+        --problem-file ${SOURCE_DIR}/examples/problems/relaxation.yaml --h 2^-6 --quiet)
+  endif()
   set(expected_headers solvers/solve.h special/mittag_leffler.h verification/verify_run.h
                        models/automobile/simulate.h tuning/tune.h)
   # The Python package (docs/python.md), when the build has it: imported from the prefix's
