@@ -15,6 +15,10 @@
 #
 #   bench/cold_start.sh BUILD_DIR [RUNS] [extra `frode solve` flags...]
 #   CALLGRIND=1 bench/cold_start.sh BUILD_DIR [RUNS] [flags...]
+#   BASELINE=OTHER_BUILD_DIR bench/cold_start.sh BUILD_DIR [RUNS] [flags...]
+#
+# BASELINE interleaves the runs of another build's frode (e.g. main's) with this one's, run
+# by run, so that both see the same load: the before/after comparison on a shared machine.
 #
 # e.g. `bench/cold_start.sh build 21 --no-error-max`, or with FRODE_FFTW_WISDOM= (empty) in
 # the environment to measure the process without the build's FFTW wisdom (plain
@@ -33,13 +37,18 @@ frode="$build_dir/cli/frode"
 
 echo "command: $frode solve --problem relaxation --alpha 0.5 --scheme abm --history fft --h 2^-16 --json $*"
 echo "FRODE_FFTW_WISDOM: ${FRODE_FFTW_WISDOM-(unset: the build tree file)}"
+binaries=("$frode")
+if [[ -n "${BASELINE:-}" ]]; then
+  [[ -x "$BASELINE/cli/frode" ]] || { echo "$0: BASELINE=$BASELINE has no cli/frode" >&2; exit 2; }
+  binaries+=("$BASELINE/cli/frode")
+  echo "baseline: $BASELINE/cli/frode, its runs interleaved with these"
+fi
 echo "load before: $(uptime)"
-python3 - "$runs" "$frode" "$@" <<'EOF'
+python3 - "$runs" "${#binaries[@]}" "${binaries[@]}" "$@" <<'EOF_PY'
 import json, resource, statistics, subprocess, sys, time
 
-runs, frode, extra = int(sys.argv[1]), sys.argv[2], sys.argv[3:]
-solve = [frode, "solve", "--problem", "relaxation", "--alpha", "0.5", "--scheme", "abm",
-         "--history", "fft", "--h", "2^-16", "--json"] + extra
+runs, count = int(sys.argv[1]), int(sys.argv[2])
+binaries, extra = sys.argv[3:3 + count], sys.argv[3 + count:]
 
 def run(command):
     """Wall and CPU seconds of one child process, and its stdout."""
@@ -51,26 +60,35 @@ def run(command):
     cpu = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
     return wall, cpu, out
 
-start_only = [run([frode, "--version"])[:2] for _ in range(runs)]
-solves = []
+# Alternating the binaries run by run gives each the same share of the machine's load.
+start_only = {b: [] for b in binaries}
+solves = {b: [] for b in binaries}
 for _ in range(runs):
-    wall, cpu, out = run(solve)
-    solves.append((json.loads(out)["stats"]["seconds"], wall, cpu))
+    for frode in binaries:
+        start_only[frode].append(run([frode, "--version"])[:2])
+        wall, cpu, out = run([frode, "solve", "--problem", "relaxation", "--alpha", "0.5",
+                              "--scheme", "abm", "--history", "fft", "--h", "2^-16",
+                              "--json"] + extra)
+        solves[frode].append((json.loads(out)["stats"]["seconds"], wall, cpu))
 
 med = lambda rows, i: statistics.median(r[i] for r in rows)
-print(f"runs {runs}")
-print(f"  solve (stats.seconds, wall)   median {1e3 * med(solves, 0):7.1f} ms")
-print(f"  frode solve process           median {1e3 * med(solves, 1):7.1f} ms wall, "
-      f"{1e3 * med(solves, 2):6.1f} ms CPU")
-print(f"  frode --version (start only)  median {1e3 * med(start_only, 0):7.1f} ms wall, "
-      f"{1e3 * med(start_only, 1):6.1f} ms CPU")
-EOF
-echo "shared libraries loaded by frode (ldd): $(ldd "$frode" | wc -l)"
+for frode in binaries:
+    s, v = solves[frode], start_only[frode]
+    print(f"{frode}: runs {runs}")
+    print(f"  solve (stats.seconds, wall)   median {1e3 * med(s, 0):7.1f} ms")
+    print(f"  frode solve process           median {1e3 * med(s, 1):7.1f} ms wall, "
+          f"{1e3 * med(s, 2):6.1f} ms CPU")
+    print(f"  frode --version (start only)  median {1e3 * med(v, 0):7.1f} ms wall, "
+          f"{1e3 * med(v, 1):6.1f} ms CPU")
+EOF_PY
+for b in "${binaries[@]}"; do echo "shared libraries loaded by $b (ldd): $(ldd "$b" | wc -l)"; done
 if [[ "${CALLGRIND:-0}" == 1 ]]; then
   count() { valgrind --tool=callgrind --callgrind-out-file=/dev/null "$@" 2>&1 >/dev/null |
             sed -n 's/.*Collected : //p'; }
-  echo "instructions (callgrind): frode --version $(count "$frode" --version), frode solve" \
-       "$(count "$frode" solve --problem relaxation --alpha 0.5 --scheme abm --history fft \
-              --h 2^-16 --json "$@")"
+  for b in "${binaries[@]}"; do
+    echo "instructions (callgrind), $b: --version $(count "$b" --version), solve" \
+         "$(count "$b" solve --problem relaxation --alpha 0.5 --scheme abm --history fft \
+                --h 2^-16 --json "$@")"
+  done
 fi
 echo "load after:  $(uptime)"
