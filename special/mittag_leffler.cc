@@ -616,7 +616,7 @@ struct MittagLefflerEvaluator::Impl {
       abs_sum += abs_term;
       // Stop once the terms are negligible and past the hump of (gamma)_k / Gamma. On the
       // real axis |sum| is |Re sum| without the hypot (hypot(x, 0) = |x| exactly, C11
-      // F.10.4.3): a third of the cost of an exact solution's grid (issue 21).
+      // F.10.4.3): 41 % of the instructions of an exact solution on a grid (issue 21).
       const double x = alpha * k + beta;
       const double abs_sum_now = sum.imag() == 0.0 ? std::abs(sum.real()) : std::abs(sum);
       if (abs_term <= 0.25 * kEps * abs_sum_now && x > 1.0 && k > gamma) {
