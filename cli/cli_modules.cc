@@ -52,7 +52,8 @@ std::vector<CommandModule> CommandModules() {
 bool LoadModule(const std::string& file, const std::string& needed_for, std::string* error) {
   const std::string directory = ModuleDirectory();
   const std::string path = (std::filesystem::path(directory) / file).string();
-  if (directory.empty() || !std::filesystem::exists(path)) {
+  std::error_code ec;
+  if (directory.empty() || !std::filesystem::exists(path, ec)) {
     *error = needed_for + " needs the module " + path + ", which does not exist (set " +
              "FRODE_CLI_MODULE_DIR to the directory that holds " + file +
              ", or reinstall frode)";

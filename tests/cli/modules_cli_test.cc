@@ -3,6 +3,7 @@
 // from the build tree, a missing module is a usage error naming its file, and the
 // executable itself does not link Ceres, MPI or GiNaC.
 #include <filesystem>
+#include <fstream>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -66,6 +67,13 @@ TEST(ModulesCli, MissingModuleIsAUsageErrorNamingTheFile) {
                           (dir / "libfrode_cli_problem_files.so").string()),
             std::string::npos)
       << file.err;
+  // A file that is not a module: the loader's reason is in the message.
+  std::ofstream(dir / "libfrode_cli_farm.so") << "not an ELF file\n";
+  const CommandResult corrupt = RunShell(env + " sweep --list");
+  EXPECT_EQ(corrupt.exit_code, 2);
+  EXPECT_NE(corrupt.err.find((dir / "libfrode_cli_farm.so").string() + ", which could not be loaded: "),
+            std::string::npos)
+      << corrupt.err;
   std::filesystem::remove_all(dir);
 }
 
