@@ -1,8 +1,21 @@
 #include "frode/solvers/adaptive/local_error.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace frode {
+
+double LocalErrorEstimator::BudgetShare(const Mesh& mesh, std::size_t n, double alpha) {
+  const double t0 = mesh.t(0);
+  const double span = (mesh.grows() ? mesh.horizon() : mesh.points().back()) - t0;
+  const double beta = BudgetExponent(alpha);
+  const double x = mesh.t(n) - t0, tau = mesh.step(n);
+  // x^{1-beta} - (x - tau)^{1-beta} = x^{1-beta} (1 - (1 - tau/x)^{1-beta}), without
+  // subtracting two close powers when tau << x.
+  const double gap = -std::expm1((1.0 - beta) * std::log1p(-std::min(tau / x, 1.0)));
+  return std::tgamma(1.0 + alpha - beta) /
+         (std::tgamma(2.0 - beta) * std::pow(span, alpha - beta)) * std::pow(x, 1.0 - beta) * gap;
+}
 
 void LocalErrorEstimator::Initialize(Rule rule, const Eigen::VectorXd& alpha,
                                      const Eigen::VectorXd& f0) {
@@ -19,25 +32,21 @@ void LocalErrorEstimator::Estimate(const Mesh& mesh, std::size_t n, const Eigen:
   const bool quadratic = rule_ == Rule::kHat && accepted_ >= 1 && n >= 2;
   const double span = quadratic ? mesh.t(n) - mesh.t(n - 2) : 0.0;
   const double previous_tau = quadratic ? mesh.step(n - 1) : 0.0;
-  double last_alpha = NAN, factor = 0.0;
+  // The integral over [t_{n-1}, t_n] of the next interpolation term (header comment).
+  const double factor = quadratic                          ? -tau * tau * tau / 6.0
+                        : rule_ == Rule::kLeftRectangle ? 0.5 * tau * tau
+                                                        : -0.5 * tau * tau;
+  double last_alpha = NAN, share = 0.0;
   for (Eigen::Index i = 0; i < f_n.size(); ++i) {
-    const double a = alpha_[i];
-    if (a != last_alpha) {  // one pow and one Gamma per run of equal orders
-      last_alpha = a;
-      if (quadratic)
-        factor = -a * std::pow(tau, a + 2.0) / std::tgamma(a + 3.0);
-      else if (rule_ == Rule::kLeftRectangle)
-        factor = std::pow(tau, a + 1.0) / std::tgamma(a + 2.0);
-      else
-        factor = -a * std::pow(tau, a + 1.0) / std::tgamma(a + 2.0);
+    if (alpha_[i] != last_alpha) {  // one share per run of equal orders
+      last_alpha = alpha_[i];
+      share = BudgetShare(mesh, n, last_alpha);
     }
     const double newest = (f_n[i] - f_previous_[i]) / tau;
-    if (quadratic) {
-      const double before = (f_previous_[i] - f_older_[i]) / previous_tau;
-      out[i] = factor * (newest - before) / span;
-    } else {
-      out[i] = factor * newest;
-    }
+    const double defect =
+        quadratic ? factor * (newest - (f_previous_[i] - f_older_[i]) / previous_tau) / span
+                  : factor * newest;
+    out[i] = defect / share;
   }
 }
 

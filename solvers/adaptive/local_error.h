@@ -1,6 +1,7 @@
 #ifndef FRODE_SOLVERS_ADAPTIVE_LOCAL_ERROR_H_
 #define FRODE_SOLVERS_ADAPTIVE_LOCAL_ERROR_H_
 
+#include <algorithm>
 #include <cstddef>
 
 #include <Eigen/Core>
@@ -11,18 +12,27 @@
 namespace frode {
 
 // The local error estimate of the product rules in adaptive solves (docs/adaptive.md,
-// "Error control"): the principal term of the quadrature error the rule makes on the
-// newest interval [t_{n-1}, t_n], from divided differences of the f values the scheme has
-// already computed (no extra evaluation of f):
+// "Error control"), as the share of the tolerance the newest interval may spend on the
+// global error. The rule integrates the kernel against an interpolant of f, so the error
+// of y at any later t is sum_j (t - s_j)^{a-1} / Gamma(a) d_j, with d_j the integral of the
+// interpolation defect over interval j. Its principal term, from divided differences of
+// the f values the scheme has already computed (no extra evaluation of f), is
 //
-//   left rectangle   +       tau^{a+1} / Gamma(a+2) f[t_{n-1}, t_n]
-//   right rectangle  - a     tau^{a+1} / Gamma(a+2) f[t_{n-1}, t_n]
-//   hat              - a     tau^{a+2} / Gamma(a+3) f[t_{n-2}, t_{n-1}, t_n]
+//   left rectangle   +tau^2 / 2 f[t_{n-1}, t_n]
+//   right rectangle  -tau^2 / 2 f[t_{n-1}, t_n]
+//   hat              -tau^3 / 6 f[t_{n-2}, t_{n-1}, t_n]
 //
-// (the integral of the kernel (t_n - s)^{a-1} / Gamma(a) against the next interpolation
-// term: f - f_{n-1}, f - f_n, and the quadratic through three points minus the linear
-// interpolant). At n = 1 the hat has no t_{-1}; it takes the right rectangle's first-order
-// term there, an overestimate that keeps the first step safe.
+// (integrals of f - f_{n-1}, f - f_n, and of the quadratic through three points minus the
+// linear interpolant). If every interval keeps |d_j| <= tol Phi_j with Phi_j the integral
+// of the budget phi(s) = c (s - t0)^{-beta} over it, and c chosen so that
+// I^a phi (T) = 1, the error at every t <= T is at most tol I^a phi (t) <= tol: error per
+// unit step, with the kernel's mass in place of the step's length (for a = 1 it is the
+// ODE codes' EPUS). The estimate is d_n / Phi_n, of power 2 in the step for the hat, 1 for
+// the rectangles. beta = min(a, 1/2) (BudgetExponent): for a <= 1/2, I^a phi is 1 at every
+// t (the bound is tight all along); above, it grows to 1 at T, and beta stays away from
+// a -> 1, where c (s - t0)^{-a} would put the whole budget at t0. At n = 1 the hat has no
+// t_{-1}; it takes the right rectangle's first-order term there, an overestimate that
+// keeps the first step safe.
 class LocalErrorEstimator {
  public:
   using Rule = NonuniformProductWeights::Rule;
@@ -35,9 +45,11 @@ class LocalErrorEstimator {
   // Step n was accepted with f_n.
   void Accept(const Eigen::VectorXd& f_n);
   // The power of the step in the estimate.
-  static double Order(Rule rule, double alpha) {
-    return rule == Rule::kHat ? alpha + 2.0 : alpha + 1.0;
-  }
+  static double Order(Rule rule, double) { return rule == Rule::kHat ? 2.0 : 1.0; }
+  // beta of the budget c (s - t0)^{-beta} for order alpha, and Phi_n, its integral over
+  // step n of `mesh` (whose span is [t0, horizon()] for a growing mesh).
+  static double BudgetExponent(double alpha) { return std::min(alpha, 0.5); }
+  static double BudgetShare(const Mesh& mesh, std::size_t n, double alpha);
 
  private:
   Rule rule_ = Rule::kHat;

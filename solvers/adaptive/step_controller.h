@@ -12,9 +12,10 @@ struct SolverOptions;
 // The error test and the step-size choice of adaptive solves (SolverOptions::adaptive;
 // docs/adaptive.md, "Error control").
 //
-// The scheme reports an estimate e of the local error its newest step made (for the
-// product rules: the principal term of the quadrature error on the newest interval, from
-// divided differences of f). The step is accepted when
+// The scheme reports an estimate e of the error its newest step adds (for the product
+// rules: the newest interval's interpolation defect over its share of the tolerance, so
+// that accepted steps keep the global error below the tolerance; adaptive/local_error.h).
+// The step is accepted when
 //
 //   err = max_i |e_i| / (atol_i + rtol_i max(|y_{n-1,i}|, |y_{n,i}|)) <= 1,
 //
@@ -29,7 +30,7 @@ class StepController {
   static constexpr double kIntegralGain = 0.7;
   static constexpr double kProportionalGain = 0.4;
 
-  // `estimate_order`: the power of h in the estimate (alpha + 2 for the hat rule).
+  // `estimate_order`: the power of h in the estimate (2 for the hat rule).
   StepController(const SolverOptions& options, int dimension, double estimate_order);
 
   // The weighted error of estimate e for the values before and after the step.

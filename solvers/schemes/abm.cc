@@ -61,7 +61,7 @@ class AbmScheme final : public Scheme {
   // the smaller of the two, min(alpha + 2, 2 alpha + 1).
   bool SupportsAdaptive() const override { return true; }
   double ErrorEstimateOrder(double alpha) const override {
-    return std::min(alpha + 2.0, 2.0 * alpha + 1.0);
+    return std::min(LocalErrorEstimator::Order(LocalErrorEstimator::Rule::kHat, alpha), 2.0 * alpha + 1.0);
   }
   StepOutcome TryStep(std::size_t n, Eigen::Ref<Eigen::VectorXd> y_n,
                       Eigen::Ref<Eigen::VectorXd> error_estimate) override {

@@ -191,12 +191,12 @@ TEST(AdaptiveSoeSolve, AgreesWithDirectOnRelaxation) {
   }
 }
 
-// lambda = -1e4: the steps run from the layer's ~1e-12 to 0.1 within T = 1, through a
-// stretch where they stay below delta.
+// lambda = -1e4: the steps run from the layer's ~4e-11 to 0.1 within T = 1, through a
+// stretch where they stay below delta (rtol 1e-4: ~1,000 steps, which direct sums in N^2).
 TEST(AdaptiveSoeSolve, AgreesWithDirectOnAStiffProblem) {
   const CatalogProblem problem = MakeRelaxation(0.6, -1e4, 1.0, 0.0, 1.0);
   std::size_t rejected = 0;
-  EXPECT_LE(SoeAgainstDirect(problem.problem, SchemeType::kPi2Implicit, 1e-6, &rejected), 1e-10);
+  EXPECT_LE(SoeAgainstDirect(problem.problem, SchemeType::kPi2Implicit, 1e-4, &rejected), 1e-10);
 }
 
 // The rejected tries of a whole solve: ABM (explicit, so nothing but the history can carry
@@ -221,7 +221,7 @@ TEST(AdaptiveSoeSolve, AgreesWithDirectOnAMultiOrderSystem) {
                               },
                               0.0, 5.0);
   std::size_t rejected = 0;
-  EXPECT_LE(SoeAgainstDirect(p, SchemeType::kPi2Implicit, 1e-7, &rejected), 1e-10);
+  EXPECT_LE(SoeAgainstDirect(p, SchemeType::kPi2Implicit, 1e-6, &rejected), 1e-10);
 }
 
 }  // namespace

@@ -1,6 +1,7 @@
 // Adaptive solves (SolverOptions::adaptive, docs/adaptive.md): tolerance proportionality,
 // rejected steps that leave no trace in the history, the step-size floor, the mesh refining
 // near t0 and coarsening after, per-component tolerances, the counts and the refusals.
+#include <algorithm>
 #include <cmath>
 #include <string>
 #include <vector>
@@ -32,14 +33,17 @@ const std::vector<SchemeType> kAdaptiveSchemes = {SchemeType::kPi1Explicit, Sche
 TEST(AdaptiveSolve, ReachesTWithCountsThatAddUp) {
   const CatalogProblem problem = MakeRelaxation(0.5, -1.0, 1.0, 0.0, 10.0);
   for (SchemeType scheme : kAdaptiveSchemes) {
-    const Solution s = Solve(problem.problem, Adaptive(scheme, 1e-4, 1e-4));
+    // The first-order rectangles take N ~ 1/tol steps (6,300 at 1e-4): 1e-3 keeps them short.
+    const bool rectangle = scheme == SchemeType::kPi1Explicit || scheme == SchemeType::kPi1Implicit;
+    const double tol = rectangle ? 1e-3 : 1e-4;
+    const Solution s = Solve(problem.problem, Adaptive(scheme, tol, tol));
     ASSERT_TRUE(s.IsUsable()) << ToString(scheme) << ": " << s.message;
     EXPECT_EQ(s.t.back(), 10.0);
     EXPECT_EQ(s.stats.accepted_steps, s.t.size() - 1) << ToString(scheme);
     EXPECT_EQ(s.stats.steps, s.t.size() - 1);
     EXPECT_EQ(s.history, HistoryType::kDirect);
     for (std::size_t n = 1; n < s.t.size(); ++n) ASSERT_GT(s.t[n], s.t[n - 1]);
-    EXPECT_LT(ErrorAtT(problem, s), 1e-3) << ToString(scheme);
+    EXPECT_LT(ErrorAtT(problem, s), 10.0 * tol) << ToString(scheme);
   }
 }
 
@@ -68,18 +72,45 @@ TEST(AdaptiveSolve, RejectedStepsLeaveTheHistoryAsIfNotTried) {
   }
 }
 
-// The error at T follows the tolerance: within a factor 10 of rtol over four decades, for
-// the second-order rule (pi2-implicit) on relaxation alpha = 0.5, T = 10 (rtol = atol).
-TEST(AdaptiveSolve, ErrorIsProportionalToTheTolerance) {
-  const CatalogProblem problem = MakeRelaxation(0.5, -1.0, 1.0, 0.0, 10.0);
-  for (double tol : {1e-4, 1e-5, 1e-6, 1e-7, 1e-8}) {
-    const Solution s = Solve(problem.problem, Adaptive(SchemeType::kPi2Implicit, tol, tol));
-    ASSERT_TRUE(s.IsUsable()) << s.message;
-    const double error = ErrorAtT(problem, s);
-    EXPECT_LE(error, 10.0 * tol) << "tol " << tol;
-    EXPECT_GE(error, 0.1 * tol) << "tol " << tol << " (wasted steps)";
-  }
+// The largest error over the accepted points (every one of the first 200, where the t^alpha
+// layer is, then ~400 spread over the rest).
+double MaxError(const CatalogProblem& problem, const Solution& s) {
+  const std::size_t stride = std::max<std::size_t>(1, s.t.size() / 400);
+  double error = ErrorAtT(problem, s);
+  for (std::size_t n = 1; n < s.t.size(); n += n < 200 ? 1 : stride)
+    error = std::max(error, (s.y.col(static_cast<Eigen::Index>(n)) - problem.exact(s.t[n]))
+                                .cwiseAbs().maxCoeff());
+  return error;
 }
+
+// Tolerance proportionality (docs/adaptive.md, "Error control"): on relaxation over
+// T = 1, pi2-implicit with rtol = atol = 1e-4 ... 1e-10 (soe history, to keep the 4e4
+// steps at 1e-10 short), the largest error is within 10x of the tolerance on both sides,
+// the error at T at most 10x above it, and log(error) against log(tol) has slope 1 within
+// 0.1 (the controller of the error per step this replaced had 0.6-0.75).
+void ExpectProportional(double alpha) {
+  const CatalogProblem problem = MakeRelaxation(alpha, -1.0, 1.0, 0.0, 1.0);
+  double sum_x = 0.0, sum_y = 0.0, sum_xx = 0.0, sum_xy = 0.0;
+  int count = 0;
+  for (int k = 4; k <= 10; ++k) {
+    const double tol = std::pow(10.0, -k);
+    SolverOptions options = Adaptive(SchemeType::kPi2Implicit, tol, tol);
+    options.history = HistoryType::kSoe;
+    const Solution s = Solve(problem.problem, options);
+    ASSERT_TRUE(s.IsUsable()) << s.message;
+    const double error = MaxError(problem, s);
+    EXPECT_LE(error, 10.0 * tol) << "alpha " << alpha << ", tol " << tol;
+    EXPECT_GE(error, 0.1 * tol) << "alpha " << alpha << ", tol " << tol << " (wasted steps)";
+    EXPECT_LE(ErrorAtT(problem, s), 10.0 * tol) << "alpha " << alpha << ", tol " << tol;
+    const double x = std::log10(tol), y = std::log10(error);
+    sum_x += x, sum_y += y, sum_xx += x * x, sum_xy += x * y, ++count;
+  }
+  const double slope = (count * sum_xy - sum_x * sum_y) / (count * sum_xx - sum_x * sum_x);
+  EXPECT_NEAR(slope, 1.0, 0.1) << "alpha " << alpha;
+}
+
+TEST(AdaptiveSolve, ErrorIsProportionalToTheToleranceAlpha05) { ExpectProportional(0.5); }
+TEST(AdaptiveSolve, ErrorIsProportionalToTheToleranceAlpha08) { ExpectProportional(0.8); }
 
 TEST(AdaptiveSolve, RefinesNearT0AndCoarsensAfter) {
   const CatalogProblem problem = MakeRelaxation(0.5, -1.0, 1.0, 0.0, 10.0);
