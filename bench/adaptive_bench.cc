@@ -45,9 +45,10 @@ void Report(benchmark::State& state, const CatalogProblem& problem, const Soluti
     return;
   }
   double error_max = 0.0;
-  // The largest error over (up to 400 of) the points, which the exact solution's cost allows.
+  // The largest error over the first 200 points (the t^alpha layer) and ~400 of the others,
+  // which the exact solution's cost allows.
   const std::size_t stride = std::max<std::size_t>(1, s.t.size() / 400);
-  for (std::size_t n = 0; n < s.t.size(); n += stride)
+  for (std::size_t n = 0; n < s.t.size(); n += n < 200 ? 1 : stride)
     error_max = std::max(error_max, (s.y.col(static_cast<Eigen::Index>(n)) - problem.exact(s.t[n]))
                                         .cwiseAbs().maxCoeff());
   const double error_final = (s.final_value() - problem.exact(problem.problem.T)).cwiseAbs().maxCoeff();
@@ -59,13 +60,16 @@ void Report(benchmark::State& state, const CatalogProblem& problem, const Soluti
   state.counters["seconds"] = s.stats.seconds_total;
 }
 
-// mesh: 0 uniform (fft history), r > 1 graded (soe), -k adaptive with tol 10^-k (direct).
+// mesh: 0 uniform (fft history), r > 1 graded (soe), -1 adaptive with tol `size` (soe: up
+// to ~2 10^5 steps at 1e-10, which direct would sum in N^2).
 void RunCase(benchmark::State& state, const Case& c, double mesh, double size) {
   SolverOptions options;
   options.scheme = SchemeType::kPi2Implicit;
   if (mesh < 0.0) {
     options.adaptive = true;
     options.rtol = options.atol = size;
+    options.history = HistoryType::kSoe;
+    options.max_steps = 1000000;
   } else {
     options.num_steps = static_cast<std::size_t>(size);
     options.mesh_grading = mesh == 0.0 ? 1.0 : mesh;

@@ -13,7 +13,7 @@ double LocalErrorEstimator::BudgetShare(const Mesh& mesh, std::size_t n, double 
   // x^{1-beta} - (x - tau)^{1-beta} = x^{1-beta} (1 - (1 - tau/x)^{1-beta}), without
   // subtracting two close powers when tau << x.
   const double gap = -std::expm1((1.0 - beta) * std::log1p(-std::min(tau / x, 1.0)));
-  return std::tgamma(1.0 + alpha - beta) /
+  return kBudgetScale * std::tgamma(1.0 + alpha - beta) /
          (std::tgamma(2.0 - beta) * std::pow(span, alpha - beta)) * std::pow(x, 1.0 - beta) * gap;
 }
 

@@ -46,9 +46,16 @@ class LocalErrorEstimator {
   void Accept(const Eigen::VectorXd& f_n);
   // The power of the step in the estimate.
   static double Order(Rule rule, double) { return rule == Rule::kHat ? 2.0 : 1.0; }
-  // beta of the budget c (s - t0)^{-beta} for order alpha, and Phi_n, its integral over
-  // step n of `mesh` (whose span is [t0, horizon()] for a growing mesh).
+  // beta of the budget c (s - t0)^{-beta} for order alpha, and kBudgetScale Phi_n, its
+  // integral over step n of `mesh` (whose span is [t0, horizon()] for a growing mesh).
   static double BudgetExponent(double alpha) { return std::min(alpha, 0.5); }
+  // The bound above counts every defect at full kernel weight; the equation's damping
+  // (relaxation forgets early errors) makes the error a fraction of it: measured 0.15-0.9
+  // of the tolerance for the max error and 0.03-0.2 at T on relaxation, T = 10. The budget
+  // is therefore kBudgetScale times the tolerance, calibrated once so that both lie within
+  // [tol/10, 10 tol] there (docs/adaptive.md, "Error control"); where nothing damps, the
+  // max error may reach ~kBudgetScale tol.
+  static constexpr double kBudgetScale = 4.0;
   static double BudgetShare(const Mesh& mesh, std::size_t n, double alpha);
 
  private:

@@ -204,7 +204,7 @@ TEST(AdaptiveSoeSolve, AgreesWithDirectOnAStiffProblem) {
 TEST(AdaptiveSoeSolve, RejectedStepsLeaveTheSoeHistoryAsIfNotTried) {
   const CatalogProblem problem = MakeRelaxation(0.6, -3.0, 1.0, 0.0, 1.0);
   std::size_t rejected = 0;
-  EXPECT_LE(SoeAgainstDirect(problem.problem, SchemeType::kAbm, 1e-4, &rejected), 1e-12);
+  EXPECT_LE(SoeAgainstDirect(problem.problem, SchemeType::kAbm, 1e-5, &rejected), 1e-12);
   EXPECT_GT(rejected, 0u) << "the test needs rejections";
 }
 

@@ -54,7 +54,7 @@ TEST(AdaptiveSolve, ReachesTWithCountsThatAddUp) {
 TEST(AdaptiveSolve, RejectedStepsLeaveTheHistoryAsIfNotTried) {
   const CatalogProblem problem = MakeRelaxation(0.6, -3.0, 1.0, 0.0, 1.0);
   for (SchemeType scheme : {SchemeType::kAbm, SchemeType::kPi2Implicit}) {
-    const double tol = scheme == SchemeType::kAbm ? 1e-4 : 1e-7;
+    const double tol = scheme == SchemeType::kAbm ? 1e-5 : 1e-7;  // both have rejections
     const Solution adaptive = Solve(problem.problem, Adaptive(scheme, tol, tol));
     ASSERT_TRUE(adaptive.IsUsable()) << adaptive.message;
     ASSERT_GT(adaptive.stats.rejected_steps, 0u) << "the test needs rejections";
