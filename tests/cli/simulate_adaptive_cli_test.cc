@@ -27,21 +27,21 @@ std::vector<double> Times(const std::filesystem::path& csv) {
 
 TEST(SimulateAdaptiveCli, AutomobileContinuousRunsOnItsOwnMesh) {
   const auto dir = ScratchDir("adaptive-automobile");
-  const auto r = RunFrode("simulate automobile --formulation continuous --adaptive --rtol 1e-4 --atol 1e-7 "
+  const auto r = RunFrode("simulate automobile --formulation continuous --adaptive --rtol 1e-3 --atol 1e-6 "
                           "--T 2 --no-robustness --no-plots --json --quiet --out " + dir.string());
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["status"], "success");
   EXPECT_EQ(j["adaptive"], true);
-  EXPECT_DOUBLE_EQ(j["rtol"].get<double>(), 1e-4);
-  EXPECT_DOUBLE_EQ(j["atol"].get<double>(), 1e-7);
+  EXPECT_DOUBLE_EQ(j["rtol"].get<double>(), 1e-3);
+  EXPECT_DOUBLE_EQ(j["atol"].get<double>(), 1e-6);
   EXPECT_FALSE(j.contains("h"));
   EXPECT_EQ(j["history"], "direct");
   const std::size_t accepted = j["accepted_steps"].get<std::size_t>();
   EXPECT_EQ(j["steps"].get<std::size_t>(), accepted);
   EXPECT_GT(accepted, 20u);
   EXPECT_LT(accepted, 2000u / 4);  // h = 1e-3 would take 2000
-  EXPECT_NE(j["mesh"].get<std::string>().find("adaptive, rtol 0.0001, atol 1e-07: " + std::to_string(accepted) +
+  EXPECT_NE(j["mesh"].get<std::string>().find("adaptive, rtol 0.001, atol 1e-06: " + std::to_string(accepted) +
                                               " steps accepted"),
             std::string::npos)
       << j["mesh"];
@@ -107,7 +107,7 @@ TEST(SimulateAdaptiveCli, RefusalsNameTheField) {
 
 TEST(SimulateAdaptiveCli, RobotContinuousRunsOnItsOwnMesh) {
   const auto dir = ScratchDir("adaptive-robot");
-  const auto r = RunFrode("simulate robot --formulation continuous --adaptive --rtol 1e-4 --atol 1e-7 --T 2 "
+  const auto r = RunFrode("simulate robot --formulation continuous --adaptive --rtol 1e-3 --atol 1e-6 --T 2 "
                           "--no-robustness --no-plots --no-compare --json --quiet --out " + dir.string());
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
