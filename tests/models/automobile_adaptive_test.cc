@@ -99,7 +99,13 @@ TEST(AutomobileAdaptive, ControlIsExactOnTheMeshAndMatchesTheUniformRun) {
 TEST(AutomobileAdaptive, ThePaperVerdictsAreTheUniformRunsAndTheMetricsAgree) {
   AutomobileConfig c;
   const AutomobileTrajectory uniform = Uniform(1e-3, 50.0);
-  const AutomobileTrajectory adaptive = Adaptive(1e-4, 50.0);
+  // rtol = atol = 1e-4 (Adaptive()'s atol = 1e-3 rtol over T = 50 takes 48,717 steps: the
+  // controller bounds the global error without counting the loop's damping,
+  // docs/adaptive.md "Error control"; 9,052 here).
+  AutomobileConfig ca;
+  ca.simulation.adaptive = true;
+  ca.simulation.rtol = ca.simulation.atol = 1e-4;
+  const AutomobileTrajectory adaptive = SimulateAutomobile(ca, Formulation::kContinuous, 1e-3, 50.0);
   ASSERT_TRUE(uniform.ok() && adaptive.ok()) << adaptive.message;
   const Theorem1Quantities theorem = ComputeTheorem1(c);
   const AutomobileMetrics mu = ComputeMetrics(uniform, c), ma = ComputeMetrics(adaptive, c);
