@@ -52,8 +52,9 @@ TEST(RobotAdaptive, AgreesWithAFineUniformRunInFarFewerSteps) {
   // h = 1e-3 takes 1000 steps. The robot has no sharp layer like the automobile's (its
   // error starts at 0.3 rad and decays at ~10/s). The controller bounds the global error
   // (docs/adaptive.md, "Error control") without counting that damping, so it now takes
-  // more steps than the uniform mesh here (not "far fewer", as the name still says): 2,310 step attempts at rtol = atol = 1e-5 (746 + 4
-  // at atol 1e-8 with the former per-step control): asserted below 3,000.
+  // more steps than the uniform mesh here (not "far fewer", as the name still says):
+  // 2,310 step attempts at rtol = atol = 1e-5 (746 + 4 at atol 1e-8 with the former
+  // per-step control), asserted below 3,000.
   EXPECT_LT(tr.accepted_steps + tr.rejected_steps, 3000u)
       << tr.accepted_steps << " accepted, " << tr.rejected_steps << " rejected";
   // The metrics on the non-uniform mesh, against the uniform run's.
