@@ -10,8 +10,9 @@ namespace frode::cli {
 
 void AddAdaptiveFlags(CLI::App* sub, AdaptiveFlags* flags) {
   sub->add_flag("--adaptive", flags->adaptive,
-                "Error-controlled step size (pi1-explicit, pi1-implicit, pi2-implicit, abm; "
-                "history direct or soe): --h and --grading are not used");
+                "Error-controlled step size (schemes pi1-explicit, pi1-implicit, pi2-implicit, abm; "
+                "history direct or soe, a model's auto = soe): the fixed-step options (--h, --grading) "
+                "are not used");
   sub->add_option("--rtol", flags->rtol, "--adaptive: relative tolerance in [1e-14, 1)")
       ->check(FiniteIn(1e-14, 1.0, false, true))->capture_default_str();
   sub->add_option("--atol", flags->atol, "--adaptive: absolute tolerance > 0")
@@ -44,6 +45,18 @@ std::string AdaptiveSummary(double rtol, double atol, const std::vector<double>&
   std::snprintf(buf, sizeof buf, "adaptive, rtol %.3g, atol %.3g: %zu steps accepted (%zu rejected), h from %.3g to %.3g",
                 rtol, atol, accepted, rejected, smallest, largest);
   return buf;
+}
+
+void AddStepsJson(bool adaptive, double rtol, double atol, const std::vector<double>& t, std::size_t accepted,
+                  std::size_t rejected, nlohmann::json* summary) {
+  nlohmann::json& j = *summary;
+  j["adaptive"] = adaptive;
+  j["accepted_steps"] = accepted;
+  j["rejected_steps"] = rejected;
+  if (!adaptive) return;
+  j["rtol"] = rtol;
+  j["atol"] = atol;
+  j["mesh"] = AdaptiveSummary(rtol, atol, t, accepted, rejected);
 }
 
 }  // namespace frode::cli

@@ -2,11 +2,13 @@
 #define FRODE_CLI_ADAPTIVE_FLAGS_H_
 
 #include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
 
 #include <cstddef>
 #include <string>
 #include <vector>
 
+#include "frode/models/fogpss/claims.h"
 #include "frode/solvers/options.h"
 #include "frode/solvers/solution.h"
 
@@ -28,6 +30,25 @@ std::string AdaptiveSummary(const SolverOptions& options, const Solution& soluti
 // The same for a model's run on the mesh t.
 std::string AdaptiveSummary(double rtol, double atol, const std::vector<double>& t,
                             std::size_t accepted, std::size_t rejected);
+
+// A model run's steps in its JSON summary: "adaptive", "accepted_steps", "rejected_steps"
+// and, for an adaptive run, "rtol", "atol" and "mesh" (the AdaptiveSummary line), which
+// replaces "h" (FinishModelRun writes h only without mesh), as `frode solve` does.
+void AddStepsJson(bool adaptive, double rtol, double atol, const std::vector<double>& t, std::size_t accepted,
+                  std::size_t rejected, nlohmann::json* summary);
+// The same from a model's trajectory (fields adaptive, t, accepted_steps, rejected_steps)
+// and its config's simulation section (rtol, atol).
+template <typename Trajectory, typename Simulation>
+void AddStepsJson(const Trajectory& tr, const Simulation& s, nlohmann::json* summary) {
+  AddStepsJson(tr.adaptive, s.rtol, s.atol, tr.t, tr.accepted_steps, tr.rejected_steps, summary);
+}
+// "h = 0.001" for a uniform run (the trajectory's h), the AdaptiveSummary line for an
+// adaptive one: the text summary's steps.
+template <typename Trajectory, typename Simulation>
+std::string StepsLabel(const Trajectory& tr, const Simulation& s) {
+  if (!tr.adaptive) return "h = " + fogpss::FormatG(tr.h);
+  return AdaptiveSummary(s.rtol, s.atol, tr.t, tr.accepted_steps, tr.rejected_steps);
+}
 
 // A model command's flags into its config's simulation section (fields adaptive, rtol,
 // atol; models/adaptive_steps.h): --adaptive sets adaptive, --rtol and --atol replace the

@@ -42,7 +42,7 @@ int FinishModelRun(const std::string& command, const ModelRunArgs& args, const T
   nlohmann::json& j = *summary;
   j["status"] = ToString(tr.status);
   if (!tr.message.empty()) j["message"] = tr.message;
-  j["h"] = tr.h;
+  if (!j.contains("mesh")) j["h"] = tr.h;  // an adaptive run has "mesh" instead (AddStepsJson)
   j["T"] = T;
   j["steps"] = tr.size() - 1;
   j["seconds"] = tr.seconds;

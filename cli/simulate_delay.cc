@@ -8,6 +8,7 @@
 #include <iostream>
 #include <memory>
 
+#include "frode/cli/adaptive_flags.h"
 #include "frode/cli/atomic_file.h"
 #include "frode/cli/command.h"
 #include "frode/cli/common.h"
@@ -30,6 +31,8 @@ constexpr const char* kCommand = "simulate delay";
 struct DelayArgs : ModelRunArgs {
   std::string law, formulation, tau, h, T;
   bool no_compare = false, no_sweep = false;
+  AdaptiveFlags adaptive;             // --adaptive --rtol --atol
+  const CLI::App* command = nullptr;  // which of them were given
 };
 
 bool WriteTrajectory(const std::string& file, const DelayTrajectory& tr, std::string* error) {
@@ -134,13 +137,15 @@ bool ApplyArgs(const DelayArgs& a, InputDelayConfig* c, std::string* error) {
       return *error = "--formulation: unknown formulation '" + a.formulation + "' (known: sampled, continuous)", false;
     c->simulation.formulation = *f;
   }
+  ApplyAdaptiveFlags(a.adaptive, *a.command, &c->simulation);
   return ApplyNumberOverrides(
       {{a.tau, "--tau", &c->delay.tau, true}, {a.h, "--h", &c->simulation.h}, {a.T, "--T", &c->simulation.T}}, error);
 }
 
-void PrintRun(const DelayTrajectory& tr, const DelayMetrics& m, const std::vector<fogpss::ClaimVerdict>& claims) {
-  std::printf("\n%s at tau = %s: %zu samples, %.3f s, %s\n", ToString(tr.law), FormatG(tr.tau).c_str(), tr.size(),
-              tr.seconds, ToString(tr.status));
+void PrintRun(const DelayTrajectory& tr, const InputDelayConfig& c, const DelayMetrics& m,
+              const std::vector<fogpss::ClaimVerdict>& claims) {
+  std::printf("\n%s at tau = %s: %zu samples, %s, %.3f s, %s\n", ToString(tr.law), FormatG(tr.tau).c_str(), tr.size(),
+              StepsLabel(tr, c.simulation).c_str(), tr.seconds, ToString(tr.status));
   std::printf("  region entry %s s, steady |e| %s, rms e %s, peak |u| %s (after 1 s %s)\n",
               FormatG(m.region_entry_time).c_str(), FormatE(m.steady_error).c_str(), FormatE(m.rms_error).c_str(),
               FormatE(m.peak_u).c_str(), FormatE(m.peak_u_after_layer).c_str());
@@ -172,7 +177,9 @@ int RunSimulateDelay(const DelayArgs& a) {
   const std::string csv = a.out_dir + "/trajectory.csv";
   const bool csv_written = RecordOutput(csv, WriteTrajectory(csv, tr, &error), error, &outputs);
   if (!a.no_plots && csv_written)
-    RenderPlots(a.out_dir, csv, q, std::string(ToString(law)) + ", tau = " + FormatG(tr.tau) + ", h = " + FormatG(tr.h),
+    RenderPlots(a.out_dir, csv, q,
+                std::string(ToString(law)) + ", tau = " + FormatG(tr.tau) + ", " +
+                    (tr.adaptive ? "adaptive rtol = " + FormatG(config.simulation.rtol) : "h = " + FormatG(tr.h)),
                 &outputs);
 
   nlohmann::json j;
@@ -196,6 +203,7 @@ int RunSimulateDelay(const DelayArgs& a) {
     j["comparison"] = VerdictsJson(MetricsJson(other_metrics), other_claims);
     j["comparison"]["law"] = ToString(other_law);
     j["comparison"]["status"] = ToString(other->status);
+    AddStepsJson(*other, config.simulation, &j["comparison"]);
   }
   std::vector<DelayMargin> margins;
   if (!a.no_sweep) {
@@ -218,17 +226,18 @@ int RunSimulateDelay(const DelayArgs& a) {
   }
   j["formulation"] = automobile::ToString(tr.formulation);
   j["history"] = frode::ToString(tr.history);
+  AddStepsJson(tr, config.simulation, &j);
   const auto print_text = [&] {
-    std::printf("Chain of %d integrators with input delay (Chen & Chen (8)), %s, h = %s, T = %s\n",
+    std::printf("Chain of %d integrators with input delay (Chen & Chen (8)), %s, T = %s, history %s\n",
                 config.plant.order,
                 tr.formulation == Formulation::kSampled ? "sampled-data" : "continuous (delay FDE, pi2-implicit)",
-                FormatG(tr.h).c_str(), FormatG(config.simulation.T).c_str());
+                FormatG(config.simulation.T).c_str(), frode::ToString(tr.history));
     std::printf("config        %s\n", source.c_str());
     std::printf("bounds        u_max %s, gain threshold %s (%s), region %s, beta_hat %s\n", FormatG(q.u_max).c_str(),
                 FormatG(q.threshold).c_str(), q.gain_condition ? "met" : "NOT met", FormatG(q.radius).c_str(),
                 FormatG(q.beta_hat).c_str());
-    PrintRun(tr, metrics, claims);
-    if (other) PrintRun(*other, other_metrics, other_claims);
+    PrintRun(tr, config, metrics, claims);
+    if (other) PrintRun(*other, config, other_metrics, other_claims);
     for (const DelayMargin& m : margins)
       std::printf("\nlargest tau keeping every claim, %s: %s\n", ToString(m.law),
                   !m.holds_at_zero ? "none (the claims fail at tau = 0)"
@@ -256,6 +265,8 @@ CommandAction SetupSimulateDelay(CLI::App& sim) {
   cmd->add_option("--T", args->T, "Final time in s (default 10)");
   cmd->add_flag("--no-compare", args->no_compare, "Do not run the other law beside this one");
   cmd->add_flag("--no-sweep", args->no_sweep, "Skip the tau sweep and the bisection");
+  AddAdaptiveFlags(cmd, &args->adaptive);
+  args->command = cmd;
   return [args] { return RunSimulateDelay(*args); };
 }
 

@@ -7,6 +7,7 @@
 #include <iostream>
 #include <memory>
 
+#include "frode/cli/adaptive_flags.h"
 #include "frode/cli/atomic_file.h"
 #include "frode/cli/command.h"
 #include "frode/cli/common.h"
@@ -29,6 +30,8 @@ constexpr const char* kCommand = "simulate lambda-tracking";
 struct LambdaArgs : ModelRunArgs {
   std::string alpha, h, T, law;
   bool no_compare = false;
+  AdaptiveFlags adaptive;             // --adaptive --rtol --atol
+  const CLI::App* command = nullptr;  // which of them were given
 };
 
 bool WriteTrajectory(const std::string& file, const LambdaTrajectory& tr, std::string* error) {
@@ -84,14 +87,16 @@ bool ApplyArgs(const LambdaArgs& a, LambdaTrackingConfig* c, std::string* error)
     if (!law) return *error = "--law: unknown law '" + a.law + "' (known: ilchmann, quadratic)", false;
     c->adaptation.law = *law;
   }
+  ApplyAdaptiveFlags(a.adaptive, *a.command, &c->simulation);
   return ApplyNumberOverrides(
       {{a.h, "--h", &c->simulation.h}, {a.T, "--T", &c->simulation.T}, {a.alpha, "--alpha", &c->adaptation.alpha}},
       error);
 }
 
-void PrintRun(const char* label, const LambdaTrajectory& tr, const LambdaMetrics& m,
+void PrintRun(const char* label, const LambdaTrajectory& tr, const LambdaTrackingConfig& c, const LambdaMetrics& m,
               const std::vector<fogpss::ClaimVerdict>& claims) {
-  std::printf("\nalpha = %s (%s): %zu samples, %.3f s, %s\n", FormatG(tr.alpha).c_str(), label, tr.size(), tr.seconds,
+  std::printf("\nalpha = %s (%s): %zu samples, %s, history %s, %.3f s, %s\n", FormatG(tr.alpha).c_str(), label,
+              tr.size(), StepsLabel(tr, c.simulation).c_str(), frode::ToString(tr.history), tr.seconds,
               ToString(tr.status));
   std::printf(
       "  entry for good %s s (first %s s), %zu switches, final gain %s (max %s), steady |e| %s, "
@@ -152,17 +157,19 @@ int RunSimulateLambda(const LambdaArgs& a) {
     j["comparison"] = VerdictsJson(MetricsJson(other_metrics), other_claims);
     j["comparison"]["alpha"] = 1.0;
     j["comparison"]["status"] = ToString(other->status);
+    AddStepsJson(*other, config.simulation, &j["comparison"]);
   }
   j["scheme"] = frode::ToString(config.simulation.scheme);
+  j["history"] = frode::ToString(tr.history);
+  AddStepsJson(tr, config.simulation, &j);
   const auto print_text = [&] {
     std::printf("Adaptive lambda-tracking u = -k e, D^alpha k = f(e, lambda) outside the band (Chen & Chen (14))\n");
     std::printf("config        %s\n", source.c_str());
-    std::printf("adaptation    %s rate, gain %s, lambda %s; scheme %s, h = %s, T = %s\n",
-                ToString(config.adaptation.law), FormatG(config.adaptation.gain).c_str(),
-                FormatG(config.adaptation.lambda).c_str(), frode::ToString(config.simulation.scheme),
-                FormatG(tr.h).c_str(), FormatG(config.simulation.T).c_str());
-    PrintRun("the configured order", tr, metrics, claims);
-    if (other) PrintRun("integer-order adaptation", *other, other_metrics, other_claims);
+    std::printf("adaptation    %s rate, gain %s, lambda %s; scheme %s, T = %s\n", ToString(config.adaptation.law),
+                FormatG(config.adaptation.gain).c_str(), FormatG(config.adaptation.lambda).c_str(),
+                frode::ToString(config.simulation.scheme), FormatG(config.simulation.T).c_str());
+    PrintRun("the configured order", tr, config, metrics, claims);
+    if (other) PrintRun("integer-order adaptation", *other, config, other_metrics, other_claims);
   };
   return FinishModelRun(kCommand, a, tr, config.simulation.T, source, print_text, csv_written, csv, &outputs, &j);
 }
@@ -180,6 +187,8 @@ CommandAction SetupSimulateLambda(CLI::App& sim) {
   cmd->add_option("--h", args->h, "Step in s (default 1e-3)");
   cmd->add_option("--T", args->T, "Final time in s (default 20)");
   cmd->add_flag("--no-compare", args->no_compare, "Do not run the integer-order adaptation beside it");
+  AddAdaptiveFlags(cmd, &args->adaptive);
+  args->command = cmd;
   return [args] { return RunSimulateLambda(*args); };
 }
 

@@ -47,12 +47,6 @@ struct RobotArgs {
   const CLI::App* command = nullptr;  // which of them were given
 };
 
-// "h = 0.001", or the adaptive run's mesh summary.
-std::string StepsLabel(const RobotConfig& c, const RobotTrajectory& tr) {
-  if (!tr.adaptive) return "h = " + FormatG(tr.h);
-  return AdaptiveSummary(c.simulation.rtol, c.simulation.atol, tr.t, tr.accepted_steps, tr.rejected_steps);
-}
-
 bool WriteTrajectory(const std::string& path, const RobotTrajectory& tr, std::string* error) {
   std::vector<CsvColumn> cols = {{"t", &tr.t}};
   for (int i = 0; i < kJoints; ++i) {
@@ -214,14 +208,7 @@ nlohmann::json SummaryJson(const RobotConfig& config, const std::string& source,
   if (!tr.adaptive) j["h"] = tr.h;  // an adaptive run has "mesh" instead, as frode solve
   j["T"] = config.simulation.T;
   j["steps"] = tr.size() == 0 ? 0 : tr.size() - 1;
-  j["adaptive"] = tr.adaptive;
-  j["accepted_steps"] = tr.accepted_steps;
-  j["rejected_steps"] = tr.rejected_steps;
-  if (tr.adaptive) {
-    j["rtol"] = config.simulation.rtol;
-    j["atol"] = config.simulation.atol;
-    j["mesh"] = StepsLabel(config, tr);
-  }
+  AddStepsJson(tr, config.simulation, &j);
   j["history"] = frode::ToString(tr.history);
   j["seconds"] = tr.seconds;
   j["payload"] = config.payload.mass;
@@ -279,7 +266,7 @@ void PrintText(const RobotConfig& c, const std::string& source, const RobotTraje
   for (int i = 0; i < kJoints; ++i)
     std::printf("reference %d   q_d%d = %s\n", i + 1, i + 1, c.reference[i].Describe().c_str());
   std::printf("run           %s, %s, T = %s, %zu samples, history %s, %.3f s: %s\n",
-              ToString(tr.formulation), StepsLabel(c, tr).c_str(), FormatG(c.simulation.T).c_str(), tr.size(),
+              ToString(tr.formulation), StepsLabel(tr, c.simulation).c_str(), FormatG(c.simulation.T).c_str(), tr.size(),
               frode::ToString(tr.history), tr.seconds, ToString(tr.status));
   std::printf("\nBounds\n");
   std::istringstream lines(theorem.Report());

@@ -7,6 +7,7 @@
 #include <memory>
 #include <sstream>
 
+#include "frode/cli/adaptive_flags.h"
 #include "frode/cli/atomic_file.h"
 #include "frode/cli/command.h"
 #include "frode/cli/common.h"
@@ -30,6 +31,8 @@ struct WmrArgs : ModelRunArgs {
   std::string path;
   std::string h, T, alpha;
   bool no_paths = false;
+  AdaptiveFlags adaptive;             // --adaptive: refused with the reason (config.h)
+  const CLI::App* command = nullptr;  // which of them were given
 };
 
 bool WriteTrajectory(const std::string& file, const WmrTrajectory& tr, std::string* error) {
@@ -140,6 +143,7 @@ bool ApplyArgs(const WmrArgs& a, WmrConfig* config, std::string* error) {
     if (!p) return *error = "--path: unknown path '" + a.path + "' (known: " + PathTypeNames() + ")", false;
     config->reference.path = *p;
   }
+  ApplyAdaptiveFlags(a.adaptive, *a.command, &config->simulation);
   return ApplyNumberOverrides({{a.h, "--h", &config->simulation.h},
                                {a.T, "--T", &config->simulation.T},
                                {a.alpha, "--alpha", &config->controller.alpha}},
@@ -280,6 +284,8 @@ CommandAction SetupSimulateWmr(CLI::App& sim) {
   cmd->add_option("--h", args->h, "Sampling period in s (default 1e-3)");
   cmd->add_option("--T", args->T, "Final time in s (default 20)");
   cmd->add_flag("--no-paths", args->no_paths, "Do not run the same gains on the other paths");
+  AddAdaptiveFlags(cmd, &args->adaptive);
+  args->command = cmd;
   return [args] { return RunSimulateWmr(*args); };
 }
 

@@ -2,11 +2,15 @@
 #define FRODE_MODELS_ADAPTIVE_STEPS_H_
 
 // simulation.adaptive, simulation.rtol and simulation.atol: the error-controlled steps of
-// a model's continuous formulation (docs/adaptive.md), read, checked and handed to
-// frode::Solve the same way for every model that has them (the automobile, the robot).
-// `Simulation` is the model's SimulationConfig, with the fields adaptive, rtol, atol and
-// history. Internal: only .cc files include it (it includes yaml-cpp).
+// a model's continuous formulation (docs/adaptive.md, "The models' continuous loops"),
+// read, checked and handed to frode::Solve the same way for every model that has them (the
+// automobile, the robot, lambda-tracking, the input-delay loop) and refused the same way
+// by those that are only sampled (the wmr). `Simulation` is the model's SimulationConfig,
+// with the fields adaptive, rtol, atol and history. Internal: only .cc files include it
+// (it includes yaml-cpp).
 
+#include <cstddef>
+#include <functional>
 #include <optional>
 #include <sstream>
 #include <string>
@@ -27,10 +31,12 @@ void Read(YamlFieldReader& r, const YAML::Node& n, const std::string& path, Simu
 
 // rtol in [1e-14, 1) and atol > 0 always (as SolverOptions); with adaptive, the run must be
 // the continuous formulation (a digital controller samples at its fixed period h) and the
-// history direct or auto (adaptive solves are direct only: docs/adaptive.md). Writes
-// "<path>.<field>: <what>" on failure.
+// history direct, soe or auto (fft needs a uniform mesh). Writes "<path>.<field>: <what>"
+// on failure. not_continuous, when given, replaces the refusal's reason for a model that
+// has no continuous formulation at all (no formulation key to point to).
 template <typename Simulation>
-bool IsValid(const Simulation& s, bool continuous, const std::string& path, std::string* error) {
+bool IsValid(const Simulation& s, bool continuous, const std::string& path, std::string* error,
+             const std::string& not_continuous = "") {
   auto fail = [&](const char* field, const std::string& what) {
     if (error) *error = path + "." + field + ": " + what;
     return false;
@@ -46,19 +52,33 @@ bool IsValid(const Simulation& s, bool continuous, const std::string& path, std:
     return fail("atol", "must be a finite number > 0, got " + shown(s.atol));
   if (!s.adaptive) return true;
   if (!continuous)
-    return fail("adaptive",
-                "the sampled formulation is a digital controller with the fixed sample time " +
-                    path + ".h; adaptive steps need formulation continuous");
-  if (s.history && *s.history != HistoryType::kDirect)
-    return fail("history", std::string("adaptive steps run with history direct (or auto), not '") +
-                               ToString(*s.history) +
-                               "': the fft needs a uniform mesh and soe is fitted to the mesh "
-                               "before the first step");
+    return fail("adaptive", !not_continuous.empty()
+                                ? not_continuous
+                                : "the sampled formulation is a digital controller with the fixed "
+                                  "sample time " + path + ".h; adaptive steps need formulation continuous");
+  if (s.history && *s.history != HistoryType::kDirect && *s.history != HistoryType::kSoe)
+    return fail("history", std::string("adaptive steps run with history soe, direct or auto, not '") +
+                               ToString(*s.history) + "': the fft needs a uniform mesh");
   return true;
 }
 
+// The history an adaptive run solves with: the config's soe or direct, and soe for auto
+// (decision, docs/adaptive.md "The models' continuous loops": O(N N_exp) instead of
+// O(N^2), equal to direct within ~1e-10, at most a few ms dearer on a short run).
+template <typename Simulation>
+HistoryType AdaptiveHistory(const Simulation& s) {
+  return s.history ? *s.history : HistoryType::kSoe;
+}
+
+// The history a run solves with: AdaptiveHistory with s.adaptive, else the model's own
+// choice for its uniform mesh.
+template <typename Simulation>
+HistoryType RunHistory(const Simulation& s, HistoryType uniform) {
+  return s.adaptive ? AdaptiveHistory(s) : uniform;
+}
+
 // With s.adaptive: the tolerances into *options, the fixed-step fields cleared and the
-// history direct. Without: nothing changes.
+// history AdaptiveHistory(s). Without: nothing changes.
 template <typename Simulation>
 void Apply(const Simulation& s, SolverOptions* options) {
   if (!s.adaptive) return;
@@ -67,7 +87,18 @@ void Apply(const Simulation& s, SolverOptions* options) {
   options->atol = s.atol;
   options->step_size = 0.0;
   options->num_steps = 0;
-  options->history = HistoryType::kDirect;
+  options->history = AdaptiveHistory(s);
+}
+
+// A model's progress callback (step, num_steps) as the solver's: an adaptive run does not
+// know its number of steps ahead, so it reports thousandths of [0, T] instead.
+inline ProgressCallback Progress(bool adaptive, double T,
+                                 const std::function<void(std::size_t, std::size_t)>& progress) {
+  if (!progress) return {};
+  return [progress, adaptive, T](std::size_t step, std::size_t total, double t) {
+    if (adaptive) progress(static_cast<std::size_t>(1000.0 * t / T), 1000);
+    else progress(step, total);
+  };
 }
 
 }  // namespace frode::adaptive_steps

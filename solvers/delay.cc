@@ -149,7 +149,7 @@ Solution Solve(const DelayProblem& problem, const SolverOptions& options) {
     std::vector<std::string> warnings;
     CheckHistoryJoin(problem, &warnings);
 
-    LaggedStates lagged(problem);
+    LaggedStates lagged(problem, /*single_step=*/options.adaptive);
     const Problem inner = WrapDelayProblem(problem, &lagged);
     // The observer sees every accepted step, in order, before the next one starts: the
     // accepted points the lagged states interpolate.

@@ -17,8 +17,9 @@ constexpr std::size_t kHalf = kPoints / 2;
 
 }  // namespace
 
-LaggedStates::LaggedStates(const DelayProblem& problem)
+LaggedStates::LaggedStates(const DelayProblem& problem, bool single_step)
     : problem_(problem),
+      single_step_(single_step),
       d_(problem.dimension()),
       t0_(problem.base.t0),
       max_lag_(problem.max_lag()),
@@ -46,7 +47,7 @@ void LaggedStates::Evaluate(double t, const Eigen::VectorXd& y, Eigen::MatrixXd&
   const int k = static_cast<int>(problem_.lags.size());
   if (lagged.rows() != d_ || lagged.cols() != k) lagged.resize(d_, k);
   if (t > last_accepted_time()) {
-    DropProvisionalFrom(t, /*inclusive=*/true);
+    DropProvisionalFrom(single_step_ ? -std::numeric_limits<double>::infinity() : t, /*inclusive=*/true);
     PushPoint(t, y);
   }
   for (int j = 0; j < k; ++j) {

@@ -22,11 +22,17 @@ namespace frode {
 //
 // Lagged values at s = t - tau_j >= t0 are Lagrange interpolants through the
 // kDelayInterpolationPoints points nearest to s (s in the middle interval where possible),
-// all at or after t0; before t0 they are phi(s).
+// all at or after t0; before t0 they are phi(s). The points may lie on any mesh (the
+// weights are computed from their times), so adaptive solves use them as they are.
+//
+// single_step: every call past the last accepted point belongs to the one step being
+// computed (adaptive solves: each try evaluates f at its own t_n only), so a call discards
+// every provisional point, also those before t: the first-step heuristic's trial point and
+// a rejected try's, which are not iterates of the step now solved.
 class LaggedStates {
  public:
   // problem must be valid and outlive this object.
-  explicit LaggedStates(const DelayProblem& problem);
+  explicit LaggedStates(const DelayProblem& problem, bool single_step = false);
 
   // lagged (d x k) = y(t - tau_j) for f or a Jacobian called at (t, y); records (t, y) as
   // the provisional point at t when t lies past the last accepted point. Throws a
@@ -49,6 +55,7 @@ class LaggedStates {
   double last_accepted_time() const { return times_[accepted_end_ - 1]; }
 
   const DelayProblem& problem_;
+  const bool single_step_;
   const int d_;
   const double t0_;
   const double max_lag_;

@@ -186,7 +186,7 @@ AutomobileTrajectory SimulateContinuous(const AutomobileConfig& config, std::siz
   traj.formulation = Formulation::kContinuous;
   const bool adaptive = config.simulation.adaptive;
   traj.adaptive = adaptive;
-  traj.history = adaptive ? HistoryType::kDirect : config.history();
+  traj.history = adaptive_steps::RunHistory(config.simulation, config.history());
   const double h = T / static_cast<double>(num_steps);
   traj.h = adaptive ? 0.0 : h;
   if (!Supported(config, traj)) return traj;
@@ -204,13 +204,7 @@ AutomobileTrajectory SimulateContinuous(const AutomobileConfig& config, std::siz
   options.num_steps = num_steps;
   options.nonlinear.jacobian = JacobianType::kDense;
   adaptive_steps::Apply(config.simulation, &options);
-  if (progress) {
-    // Adaptive: the number of steps is not known ahead, so thousandths of T.
-    options.progress = [&progress, adaptive, T](std::size_t step, std::size_t total, double t) {
-      if (adaptive) progress(static_cast<std::size_t>(1000.0 * t / T), 1000);
-      else progress(step, total);
-    };
-  }
+  options.progress = adaptive_steps::Progress(adaptive, T, progress);
 
   const Solution solution = Solve(problem, options);
   traj.status = solution.status;

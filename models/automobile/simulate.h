@@ -22,7 +22,8 @@
 //
 // Thread-safe: a run touches no global state, so runs may go on several threads at once
 // (tuning, the robustness grid). Cost: O(N) memory; O(N^2) time with direct history and
-// O(N log^2 N) with fft (N = T / h, or an adaptive run's accepted steps, history direct).
+// O(N log^2 N) with fft (N = T / h); an adaptive run (N accepted steps) O(N N_exp) with soe,
+// its default, O(N^2) with direct.
 
 #include <cstddef>
 #include <functional>

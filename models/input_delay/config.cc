@@ -3,6 +3,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "frode/models/adaptive_steps.h"
 #include "frode/models/automobile/config.h"
 #include "frode/models/config_checks.h"
 #include "frode/models/yaml_config.h"
@@ -57,11 +58,12 @@ void ReadConfig(Reader& r, const YAML::Node& root, InputDelayConfig* c) {
   }
   if (const YAML::Node n = root["claims"]; n && r.Map(n, "claims", {"deadline"}))
     r.Number(n, "claims", "deadline", &c->claims.deadline);
-  if (const YAML::Node n = root["simulation"]; n && r.Map(n, "simulation", {"formulation", "h", "T", "history"})) {
+  if (const YAML::Node n = root["simulation"]; n && r.Map(n, "simulation", {"formulation", "h", "T", "history", "adaptive", "rtol", "atol"})) {
     ReadName(r, n, "simulation", "formulation", automobile::FormulationFromString, "sampled, continuous",
              &c->simulation.formulation);
     ReadNumbers(r, n, "simulation", {{"h", &c->simulation.h}, {"T", &c->simulation.T}});
     ReadHistory(r, n, "simulation", "history", &c->simulation.history);
+    adaptive_steps::Read(r, n, "simulation", &c->simulation);
   }
 }
 
@@ -133,7 +135,8 @@ bool InputDelayConfig::IsValid(std::string* error) const {
       !NonNegative(claims.deadline, "claims.deadline", error))
     return false;
   return StepCount(simulation.h, simulation.T, "simulation", error) &&
-         HistoryAvailable(simulation.history, "simulation.history", error);
+         HistoryAvailable(simulation.history, "simulation.history", error) &&
+         adaptive_steps::IsValid(simulation, simulation.formulation == Formulation::kContinuous, "simulation", error);
 }
 
 std::optional<InputDelayConfig> ParseInputDelayConfig(const std::string& yaml_text, const std::string& source,

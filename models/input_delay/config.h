@@ -104,7 +104,14 @@ using Formulation = automobile::Formulation;
 struct SimulationConfig {
   Formulation formulation = Formulation::kSampled;
   double h = 1e-3, T = 10.0;
-  std::optional<HistoryType> history;
+  std::optional<HistoryType> history;  // nullopt ("auto"); soe with adaptive
+  // Error-controlled steps of the continuous formulation (docs/input-delay.md, "Adaptive
+  // steps"): the delay FDE on the accepted mesh, the lagged states interpolated on it; h
+  // is then not used. The sampled formulation refuses it (a digital controller's fixed
+  // sample time h), and so does history fft (it needs a uniform mesh).
+  bool adaptive = false;
+  double rtol = 1e-6;  // [1e-14, 1)
+  double atol = 1e-9;  // > 0
   bool operator==(const SimulationConfig&) const = default;
 };
 

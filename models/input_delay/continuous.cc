@@ -9,6 +9,7 @@
 
 #include <Eigen/Core>
 
+#include "frode/models/adaptive_steps.h"
 #include "frode/models/input_delay/loop.h"
 #include "frode/solvers/delay.h"
 #include "frode/solvers/delay_lagged_states.h"
@@ -60,14 +61,15 @@ Problem Base(const InputDelayConfig& run, const fogpss::ContinuousController& co
   return base;
 }
 
-SolverOptions Options(std::size_t num_steps, HistoryType history, const SimulationProgress& progress, int n) {
+SolverOptions Options(const InputDelayConfig& run, std::size_t num_steps, HistoryType history,
+                      const SimulationProgress& progress, int n) {
   SolverOptions options;
   options.scheme = SchemeType::kPi2Implicit;
   options.history = history;
   options.num_steps = num_steps;
   options.nonlinear.jacobian = JacobianType::kFiniteDifference;
-  if (progress)
-    options.progress = [&progress](std::size_t step, std::size_t total, double) { progress(step, total); };
+  adaptive_steps::Apply(run.simulation, &options);
+  options.progress = adaptive_steps::Progress(run.simulation.adaptive, run.simulation.T, progress);
   // Stop a diverging loop where the sampled formulation does (|x| > kDivergenceBound).
   options.observer = [n](std::size_t, double, const Eigen::Ref<const Eigen::VectorXd>& y) {
     return y.head(n).cwiseAbs().maxCoeff() > kDivergenceBound ? ObserverAction::kStop : ObserverAction::kContinue;
@@ -106,7 +108,7 @@ void SimulateContinuous(const InputDelayConfig& run, std::size_t num_steps, cons
   const int n = run.plant.order;
   const ClosedLoop loop{run, *controller, n};
   const double tau = tr->tau;
-  const SolverOptions options = Options(num_steps, tr->history, progress, n);
+  const SolverOptions options = Options(run, num_steps, tr->history, progress, n);
   std::optional<DelayProblem> delayed;
   Solution solution;
   if (tau > 0.0) {
@@ -130,6 +132,10 @@ void SimulateContinuous(const InputDelayConfig& run, std::size_t num_steps, cons
   }
   tr->status = solution.status;
   tr->message = solution.message;
+  if (tr->adaptive) {
+    tr->accepted_steps = solution.stats.accepted_steps;
+    tr->rejected_steps = solution.stats.rejected_steps;
+  }
   // The applied input of each accepted point, from the lagged state interpolated exactly as
   // the solve did (the same LaggedStates, fed the accepted points in order).
   std::optional<LaggedStates> lagged_states;

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "frode/models/adaptive_steps.h"
 #include "frode/models/automobile/simulate.h"
 #include "frode/models/input_delay/loop.h"
 
@@ -147,11 +148,13 @@ DelayTrajectory SimulateDelay(const InputDelayConfig& config, Law law, double ta
     tr.message = error;
     return tr;
   }
-  tr.history = run.history();
+  tr.adaptive = run.simulation.adaptive;
+  tr.history = adaptive_steps::RunHistory(run.simulation, run.history());
   const std::size_t num_steps = automobile::NumSteps(run.simulation.h, run.simulation.T);
-  tr.h = run.simulation.T / static_cast<double>(num_steps);
+  tr.h = tr.adaptive ? 0.0 : run.simulation.T / static_cast<double>(num_steps);
   if (tr.formulation == Formulation::kContinuous) internal::SimulateContinuous(run, num_steps, progress, &tr);
   else SimulateSampled(run, num_steps, progress, &tr);
+  if (!tr.adaptive) tr.accepted_steps = tr.t.empty() ? 0 : tr.t.size() - 1;
   tr.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return tr;
 }

@@ -38,8 +38,12 @@ struct DelayTrajectory {
   std::string message;
   Law law = Law::kFogpss;
   Formulation formulation = Formulation::kSampled;
-  double tau = 0.0, h = 0.0, seconds = 0.0;
+  double tau = 0.0, h = 0.0, seconds = 0.0;  // h: 0 for an adaptive run (t is its mesh)
   HistoryType history = HistoryType::kDirect;
+  // config.simulation.adaptive (continuous formulation): the steps that passed the error
+  // test and those retried smaller. A uniform run: N accepted, 0 rejected.
+  bool adaptive = false;
+  std::size_t accepted_steps = 0, rejected_steps = 0;
   std::vector<double> t, y, y_r, e, sigma, e_tilde, i_omega;
   std::vector<double> u;          // the controller's output u_n
   std::vector<double> u_applied;  // what the plant receives at t_n: u(t_n - tau)

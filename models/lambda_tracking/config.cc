@@ -2,9 +2,11 @@
 
 #include <cmath>
 
+#include "frode/models/adaptive_steps.h"
 #include "frode/models/automobile/config.h"
 #include "frode/models/config_checks.h"
 #include "frode/models/yaml_config.h"
+#include "frode/solvers/scheme.h"
 
 namespace frode::lambda_tracking {
 namespace {
@@ -40,7 +42,7 @@ void ReadConfig(Reader& r, const YAML::Node& root, LambdaTrackingConfig* c) {
   }
   if (const YAML::Node n = root["claims"]; n && r.Map(n, "claims", {"deadline", "growth_tolerance"}))
     ReadNumbers(r, n, "claims", {{"deadline", &c->claims.deadline}, {"growth_tolerance", &c->claims.growth_tolerance}});
-  if (const YAML::Node n = root["simulation"]; n && r.Map(n, "simulation", {"h", "T", "scheme", "history"})) {
+  if (const YAML::Node n = root["simulation"]; n && r.Map(n, "simulation", {"h", "T", "scheme", "history", "adaptive", "rtol", "atol"})) {
     ReadNumbers(r, n, "simulation", {{"h", &c->simulation.h}, {"T", &c->simulation.T}});
     if (const auto s = r.String(n, "simulation", "scheme")) {
       if (const auto scheme = SchemeTypeFromString(*s))
@@ -49,6 +51,7 @@ void ReadConfig(Reader& r, const YAML::Node& root, LambdaTrackingConfig* c) {
         r.Fail("simulation.scheme", "unknown scheme '" + *s + "'");
     }
     ReadHistory(r, n, "simulation", "history", &c->simulation.history);
+    adaptive_steps::Read(r, n, "simulation", &c->simulation);
   }
 }
 
@@ -100,7 +103,13 @@ bool LambdaTrackingConfig::IsValid(std::string* error) const {
   return StepCount(s.h, s.T, "simulation", error) &&
          Check(IsAvailable(s.scheme), "simulation.scheme",
                std::string("'") + ToString(s.scheme) + "' is not available in this build", error) &&
-         HistoryAvailable(s.history, "simulation.history", error);
+         HistoryAvailable(s.history, "simulation.history", error) &&
+         adaptive_steps::IsValid(s, /*continuous=*/true, "simulation", error) &&
+         Check(!s.adaptive || CreateScheme(s.scheme)->SupportsAdaptive(), "simulation.scheme",
+               std::string("'") + ToString(s.scheme) +
+                   "' has no adaptive step; with simulation.adaptive use abm, pi1-explicit, pi1-implicit or "
+                   "pi2-implicit",
+               error);
 }
 
 std::optional<LambdaTrackingConfig> ParseLambdaTrackingConfig(const std::string& yaml_text, const std::string& source,

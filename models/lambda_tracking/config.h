@@ -81,7 +81,15 @@ struct SimulationConfig {
   double h = 1e-3;
   double T = 20.0;
   SchemeType scheme = SchemeType::kAbm;
-  std::optional<HistoryType> history;  // nullopt ("auto"): the solver's choice
+  // nullopt ("auto"): the solver's choice on the uniform mesh, soe with adaptive.
+  std::optional<HistoryType> history;
+  // Error-controlled steps (docs/lambda-tracking.md, docs/adaptive.md): each step accepted
+  // when its local error estimate is within atol + rtol |y| in y, z and k; h is then not
+  // used. The scheme must have an adaptive step (abm, pi1-explicit, pi1-implicit,
+  // pi2-implicit), the history soe, direct or auto (fft needs a uniform mesh).
+  bool adaptive = false;
+  double rtol = 1e-6;  // [1e-14, 1)
+  double atol = 1e-9;  // > 0
   bool operator==(const SimulationConfig&) const = default;
 };
 

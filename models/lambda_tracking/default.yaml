@@ -39,4 +39,8 @@ simulation:
   h: 1.0e-3
   T: 20.0
   scheme: abm               # any frode scheme (frode solve --help lists them)
-  history: auto
+  history: auto             # auto: the solver's choice (soe with adaptive), direct, fft, soe
+  adaptive: false           # error-controlled steps (h is then not the step); schemes abm,
+                            # pi1-explicit, pi1-implicit, pi2-implicit; history auto = soe
+  rtol: 1.0e-6              # adaptive: relative tolerance, in [1e-14, 1)
+  atol: 1.0e-9              # adaptive: absolute tolerance, > 0

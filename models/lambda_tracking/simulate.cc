@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cmath>
 
+#include "frode/models/adaptive_steps.h"
 #include "frode/solvers/solve.h"
 
 namespace frode::lambda_tracking {
@@ -53,11 +54,16 @@ LambdaTrajectory SimulateLambdaTracking(const LambdaTrackingConfig& config, doub
   if (run.simulation.history) options.history = *run.simulation.history;
   options.step_size = h;
   options.nonlinear.jacobian = JacobianType::kFiniteDifference;
-  if (progress) options.progress = [&progress](std::size_t step, std::size_t total, double) { progress(step, total); };
+  adaptive_steps::Apply(run.simulation, &options);
+  tr.adaptive = run.simulation.adaptive;
+  options.progress = adaptive_steps::Progress(tr.adaptive, T, progress);
   const Solution solution = Solve(problem, options);
   tr.status = solution.status;
   tr.message = solution.message;
-  tr.h = solution.t.size() > 1 ? solution.t[1] - solution.t[0] : h;
+  tr.history = solution.history;
+  tr.h = tr.adaptive ? 0.0 : solution.t.size() > 1 ? solution.t[1] - solution.t[0] : h;
+  tr.accepted_steps = tr.adaptive || solution.t.empty() ? solution.stats.accepted_steps : solution.t.size() - 1;
+  tr.rejected_steps = solution.stats.rejected_steps;
   for (std::size_t n = 0; n < solution.t.size(); ++n) {
     const double t = solution.t[n], y = solution.y(0, static_cast<Eigen::Index>(n));
     const double k = solution.y(2, static_cast<Eigen::Index>(n)), yr = reference.Value(t), e = y - yr;

@@ -15,6 +15,11 @@
 // inside its step and is O(h) at best. Switch times are reported (located by linear
 // interpolation of |e| - lambda between samples).
 //
+// Adaptive steps (config.simulation.adaptive; docs/lambda-tracking.md): the same system on
+// error-controlled steps, the samples t the accepted mesh. The controller meets each
+// switch by shrinking the step there (the rejections are counted), so no switch is
+// stepped over with a jump the estimate did not see.
+//
 // Thread-safe (no global state).
 
 #include <cstddef>
@@ -31,8 +36,13 @@ struct LambdaTrajectory {
   SolverStatus status = SolverStatus::kInternalError;
   std::string message;
   double alpha = 1.0;
-  double h = 0.0;
+  double h = 0.0;  // the uniform step; 0 for an adaptive run (t is its mesh)
   double seconds = 0.0;
+  // The history the solve ran with (Solution::history) and, for an adaptive run, the steps
+  // that passed the error test and those retried smaller (a uniform run: N and 0).
+  HistoryType history = HistoryType::kDirect;
+  bool adaptive = false;
+  std::size_t accepted_steps = 0, rejected_steps = 0;
   std::vector<double> t, y, y_r, z, e, k, u, rate;  // rate = f(e, lambda) of (14)
   std::vector<double> switch_times;                 // where |e| crosses lambda
   bool ok() const { return status == SolverStatus::kSuccess; }

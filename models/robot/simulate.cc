@@ -173,13 +173,7 @@ void SimulateContinuous(const Loop& loop, std::size_t num_steps, double T,
   options.num_steps = num_steps;
   options.nonlinear.jacobian = JacobianType::kFiniteDifference;
   adaptive_steps::Apply(config.simulation, &options);
-  if (progress) {
-    // Adaptive: the number of steps is not known ahead, so thousandths of T.
-    options.progress = [&progress, &tr, T](std::size_t step, std::size_t total, double t) {
-      if (tr.adaptive) progress(static_cast<std::size_t>(1000.0 * t / T), 1000);
-      else progress(step, total);
-    };
-  }
+  options.progress = adaptive_steps::Progress(tr.adaptive, T, progress);
   const Solution solution = Solve(problem, options);
   tr.status = solution.status;
   tr.message = solution.message;
@@ -243,7 +237,7 @@ RobotTrajectory SimulateRobot(const RobotConfig& config, Law law, Formulation fo
     return tr;
   }
   tr.adaptive = run.simulation.adaptive;
-  tr.history = tr.adaptive ? HistoryType::kDirect : run.history();
+  tr.history = adaptive_steps::RunHistory(run.simulation, run.history());
   const std::size_t num_steps = NumSteps(h, T);
   tr.h = tr.adaptive ? 0.0 : T / static_cast<double>(num_steps);
   const Loop loop{run, Arm(run.arm, run.payload.mass)};

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "frode/models/adaptive_steps.h"
 #include "frode/models/automobile/config.h"
 #include "frode/models/config_checks.h"
 #include "frode/models/yaml_config.h"
@@ -77,9 +78,10 @@ void ReadConfig(Reader& r, const YAML::Node& root, WmrConfig* c) {
                 {{"position_band", &c->claims.position_band},
                  {"heading_band", &c->claims.heading_band},
                  {"deadline", &c->claims.deadline}});
-  if (const YAML::Node n = root["simulation"]; n && r.Map(n, "simulation", {"h", "T", "history"})) {
+  if (const YAML::Node n = root["simulation"]; n && r.Map(n, "simulation", {"h", "T", "history", "adaptive", "rtol", "atol"})) {
     ReadNumbers(r, n, "simulation", {{"h", &c->simulation.h}, {"T", &c->simulation.T}});
     ReadHistory(r, n, "simulation", "history", &c->simulation.history);
+    adaptive_steps::Read(r, n, "simulation", &c->simulation);
   }
 }
 
@@ -165,7 +167,11 @@ bool WmrConfig::IsValid(std::string* error) const {
       !Check(claims.deadline >= 0.0, "claims.deadline", "must be >= 0, got " + Num(claims.deadline), error))
     return false;
   return StepCount(simulation.h, simulation.T, "simulation", error) &&
-         HistoryAvailable(simulation.history, "simulation.history", error);
+         HistoryAvailable(simulation.history, "simulation.history", error) &&
+         adaptive_steps::IsValid(simulation, /*continuous=*/false, "simulation", error,
+                                 "the wmr loop is only a digital controller with the fixed sample time "
+                                 "simulation.h (no continuous formulation: docs/wmr.md, \"Adaptive steps\"); "
+                                 "adaptive steps are not available for it");
 }
 
 std::optional<WmrConfig> ParseWmrConfig(const std::string& yaml_text, const std::string& source, std::string* error) {

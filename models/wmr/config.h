@@ -123,6 +123,12 @@ struct SimulationConfig {
   double h = 1e-3;
   double T = 20.0;
   std::optional<HistoryType> history;  // nullopt ("auto"): fft when built, else direct
+  // The keys every model reads (models/adaptive_steps.h), so that `adaptive: true` is
+  // refused with its reason rather than as an unknown key: the wmr loop exists only as a
+  // digital controller sampled at h (simulate.h), which has no error-controlled step
+  // (docs/wmr.md, "Adaptive steps"). rtol and atol are range-checked all the same.
+  bool adaptive = false;
+  double rtol = 1e-6, atol = 1e-9;
   bool operator==(const SimulationConfig&) const = default;
 };
 

@@ -56,3 +56,7 @@ simulation:
   h: 1.0e-3             # sampling period, s
   T: 20.0               # s
   history: auto         # of the FOGPSS operators: direct, fft, soe or auto
+  adaptive: false       # refused: the wmr loop is only sampled, at the fixed period h
+                        # (docs/wmr.md, "Adaptive steps")
+  rtol: 1.0e-6          # adaptive: relative tolerance, in [1e-14, 1)
+  atol: 1.0e-9          # adaptive: absolute tolerance, > 0

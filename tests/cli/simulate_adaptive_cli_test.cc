@@ -36,7 +36,7 @@ TEST(SimulateAdaptiveCli, AutomobileContinuousRunsOnItsOwnMesh) {
   EXPECT_DOUBLE_EQ(j["rtol"].get<double>(), 1e-4);
   EXPECT_DOUBLE_EQ(j["atol"].get<double>(), 1e-7);
   EXPECT_FALSE(j.contains("h"));
-  EXPECT_EQ(j["history"], "direct");
+  EXPECT_EQ(j["history"], "soe");  // auto with adaptive (docs/adaptive.md)
   const std::size_t accepted = j["accepted_steps"].get<std::size_t>();
   EXPECT_EQ(j["steps"].get<std::size_t>(), accepted);
   EXPECT_GT(accepted, 20u);
@@ -92,7 +92,7 @@ TEST(SimulateAdaptiveCli, RefusalsNameTheField) {
   EXPECT_EQ(r.err.find('\n'), r.err.size() - 1) << r.err;
   r = RunFrode("simulate automobile --formulation continuous --adaptive --history fft --T 1 --quiet --out " + dir.string());
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_NE(r.err.find("simulation.history: adaptive steps run with history direct"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("simulation.history: adaptive steps run with history soe, direct or auto, not 'fft'"), std::string::npos) << r.err;
   r = RunFrode("simulate automobile --formulation continuous --adaptive --rtol 0 --quiet --out " + dir.string());
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("--rtol"), std::string::npos) << r.err;

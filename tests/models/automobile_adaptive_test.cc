@@ -53,7 +53,7 @@ TEST(AutomobileAdaptive, AgreesWithAFineUniformRunWithinItsTolerance) {
     EXPECT_EQ(tr.h, 0.0);
     EXPECT_DOUBLE_EQ(tr.t.back(), kT);
     EXPECT_EQ(tr.accepted_steps + 1, tr.size());
-    EXPECT_EQ(tr.history, HistoryType::kDirect);
+    EXPECT_EQ(tr.history, HistoryType::kSoe);  // auto with adaptive
     // The error is a global one (the local estimate controls each step): measured 0.5
     // rtol |x_e(0)| at 1e-3 and 1.4 rtol |x_e(0)| at 1e-5; 5 rtol |x_e(0)| = 10 rtol allows
     // the accumulation but not a controller that ignores the tolerance (a factor 100).

@@ -176,7 +176,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadConfig{"simulation: {adaptive: true}",
                   "simulation.adaptive: the sampled formulation is a digital controller with the fixed sample time simulation.h"},
         BadConfig{"simulation: {formulation: continuous, adaptive: true, history: fft}",
-                  "simulation.history: adaptive steps run with history direct (or auto), not 'fft'"},
+                  "simulation.history: adaptive steps run with history soe, direct or auto, not 'fft': the fft needs a uniform mesh"},
         BadConfig{"robustness: {references: [{type: sine, frequency: -1}]}",
                   "robustness.references[0].frequency: must be >= 0, got -1"},
         BadConfig{"controller: {alpha: 0.3", "config.yaml: line "}));

@@ -42,7 +42,7 @@ TEST(RobotAdaptive, AgreesWithAFineUniformRunInFarFewerSteps) {
   ASSERT_TRUE(tr.ok()) << tr.message;
   EXPECT_TRUE(tr.adaptive);
   EXPECT_EQ(tr.h, 0.0);
-  EXPECT_EQ(tr.history, HistoryType::kDirect);
+  EXPECT_EQ(tr.history, HistoryType::kSoe);  // auto with adaptive
   EXPECT_EQ(tr.accepted_steps + 1, tr.size());
   EXPECT_DOUBLE_EQ(tr.t.back(), 1.0);
   // |e(0)| = 0.5 rad at most; 10 rtol of it allows the global accumulation of the local

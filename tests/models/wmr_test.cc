@@ -211,5 +211,25 @@ TEST(WmrSimulate, InvalidInputIsReportedNotThrown) {
   EXPECT_TRUE(tr.t.empty());
 }
 
+// The wmr loop is only sampled: simulation.adaptive is read (not an unknown key) and refused
+// with the reason; the tolerances are range-checked as every model's.
+TEST(WmrSimulate, AdaptiveStepsAreRefusedWithTheReason) {
+  std::string error;
+  EXPECT_FALSE(ParseWmrConfig("simulation: {adaptive: true}", "t.yaml", &error));
+  EXPECT_NE(error.find("t.yaml: simulation.adaptive: the wmr loop is only a digital controller with the fixed "
+                       "sample time simulation.h"),
+            std::string::npos)
+      << error;
+  EXPECT_FALSE(ParseWmrConfig("simulation: {rtol: 0}", "t.yaml", &error));
+  EXPECT_NE(error.find("t.yaml: simulation.rtol: must lie in [1e-14, 1), got 0"), std::string::npos) << error;
+  WmrConfig c;
+  c.simulation.adaptive = true;
+  const WmrTrajectory tr = SimulateWmr(c, 1e-3, 1.0);
+  EXPECT_EQ(tr.status, SolverStatus::kInvalidInput);
+  EXPECT_NE(tr.message.find("simulation.adaptive: the wmr loop is only"), std::string::npos) << tr.message;
+  EXPECT_TRUE(tr.t.empty());
+  EXPECT_TRUE(ParseWmrConfig("simulation: {adaptive: false, rtol: 1e-4, atol: 1e-7}", "t.yaml", &error)) << error;
+}
+
 }  // namespace
 }  // namespace frode::wmr
