@@ -1,6 +1,7 @@
-// `frode simulate automobile|robot --formulation continuous --adaptive --rtol R --atol A`:
-// the run on its own mesh, the step counts in the JSON and the text, the CSV on the
-// non-uniform grid, the comparison with the sampled loop, and the refusals naming the field.
+// `frode simulate automobile|robot|delay --formulation continuous --adaptive --rtol R --atol A`
+// and `frode simulate lambda-tracking --adaptive ...`: the run on its own mesh, the step
+// counts in the JSON and the text, the CSV on the non-uniform grid, the comparison with the
+// run beside it, and the refusals naming the field (the wmr, which is only sampled, too).
 #include <cmath>
 #include <filesystem>
 #include <sstream>
@@ -118,6 +119,66 @@ TEST(SimulateAdaptiveCli, RobotContinuousRunsOnItsOwnMesh) {
   EXPECT_EQ(j["steps"].get<std::size_t>(), accepted);
   EXPECT_LT(accepted, 2000u / 3);
   EXPECT_EQ(Times(dir / "trajectory.csv").size(), accepted + 1);
+}
+
+// The fields every adaptive model run writes, and its CSV on the accepted mesh.
+void ExpectAnAdaptiveRun(const nlohmann::json& j, const std::filesystem::path& csv, double rtol, double T) {
+  EXPECT_EQ(j["status"], "success");
+  EXPECT_EQ(j["adaptive"], true);
+  EXPECT_FALSE(j.contains("h"));
+  EXPECT_EQ(j["history"], "soe");
+  EXPECT_DOUBLE_EQ(j["rtol"].get<double>(), rtol);
+  const std::size_t accepted = j["accepted_steps"].get<std::size_t>();
+  EXPECT_EQ(j["steps"].get<std::size_t>(), accepted);
+  EXPECT_TRUE(j["rejected_steps"].is_number_unsigned());
+  EXPECT_NE(j["mesh"].get<std::string>().find(std::to_string(accepted) + " steps accepted"), std::string::npos);
+  const std::vector<double> t = Times(csv);
+  ASSERT_EQ(t.size(), accepted + 1);
+  EXPECT_DOUBLE_EQ(t.back(), T);
+  EXPECT_LT(t[1] - t[0], 0.01 * (t.back() - t[t.size() - 2])) << "not refined at t0";
+}
+
+TEST(SimulateAdaptiveCli, LambdaTrackingRunsOnItsOwnMesh) {
+  const auto dir = ScratchDir("adaptive-lambda");
+  const auto r = RunFrode("simulate lambda-tracking --adaptive --rtol 1e-3 --atol 1e-6 --T 2 --no-plots --json "
+                          "--quiet --out " + dir.string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  ExpectAnAdaptiveRun(j, dir / "trajectory.csv", 1e-3, 2.0);
+  EXPECT_LT(j["accepted_steps"].get<std::size_t>(), 2000u);  // h = 1e-3: 2000
+  EXPECT_EQ(j["comparison"]["adaptive"], true);  // alpha = 1 beside it, on its own mesh
+  EXPECT_EQ(Times(dir / "trajectory_alpha1.csv").size(), j["comparison"]["accepted_steps"].get<std::size_t>() + 1);
+}
+
+TEST(SimulateAdaptiveCli, DelayContinuousRunsOnItsOwnMesh) {
+  const auto dir = ScratchDir("adaptive-delay");
+  const auto r = RunFrode("simulate delay --formulation continuous --adaptive --rtol 1e-4 --atol 1e-7 --T 1 "
+                          "--no-compare --no-sweep --no-plots --json --quiet --out " + dir.string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  ExpectAnAdaptiveRun(nlohmann::json::parse(r.out), dir / "trajectory.csv", 1e-4, 1.0);
+}
+
+TEST(SimulateAdaptiveCli, TheOtherModelsRefusalsNameTheField) {
+  const auto dir = ScratchDir("adaptive-refusals-models");
+  const std::pair<std::string, std::string> cases[] = {
+      {"simulate wmr --adaptive --T 1", "simulation.adaptive: the wmr loop is only a digital controller"},
+      {"simulate delay --adaptive --T 1", "simulation.adaptive: the sampled formulation is a digital controller"},
+      {"simulate delay --formulation continuous --adaptive --rtol 0 --T 1", "--rtol"},
+      {"simulate lambda-tracking --adaptive --atol -1 --T 1", "--atol"},
+  };
+  for (const auto& [args, expected] : cases) {
+    const auto r = RunFrode(args + " --quiet --out " + dir.string());
+    EXPECT_EQ(r.exit_code, 2) << args;
+    EXPECT_NE(r.err.find(expected), std::string::npos) << args << ": " << r.err;
+    EXPECT_EQ(r.err.find('\n'), r.err.size() - 1) << r.err;
+  }
+  std::ofstream(dir / "fft.yaml") << "simulation: {adaptive: true, history: fft}\n";
+  const auto r = RunFrode("simulate lambda-tracking --config " + (dir / "fft.yaml").string() + " --quiet --out " +
+                          dir.string());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("simulation.history: adaptive steps run with history soe, direct or auto, not 'fft'"),
+            std::string::npos)
+      << r.err;
 }
 
 }  // namespace
