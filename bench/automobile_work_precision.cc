@@ -145,7 +145,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "cannot write %s\n", a.csv.c_str());
     return 1;
   }
-  if (csv) std::fprintf(csv, "mesh,parameter,steps,rejected,error_max,error_T,seconds,h_min,h_max\n");
+  if (csv) std::fprintf(csv, "mesh,parameter,steps,rejected,error_max,error_T,cpu_seconds,h_min,h_max\n");
   std::printf("%-13s %9s %8s %8s %11s %11s %8s %10s %10s\n", "mesh", "h / rtol", "steps", "rejected",
               "err max", "err at T", "cpu s", "h_min", "h_max");
   auto report = [&](const char* mesh, double parameter, const AutomobileTrajectory& tr) {

@@ -6,7 +6,7 @@
 #   bench/automobile_work_precision.sh [BUILD_DIR] [OUT.png] [CSV]
 #
 # With CSV given the runs are not repeated. Extra arguments for the program go in
-# WP_ARGS (default "--T 50 --reference-h 1e-5 --tightest-rtol 1e-6").
+# WP_ARGS (default "--T 50 --reference-h 1e-5 --tightest-rtol 1e-7 --atol 1e-10").
 set -eu
 build=${1:-build}
 png=${2:-docs/img/automobile-work-precision.png}
@@ -14,7 +14,7 @@ csv=${3:-}
 if [ -z "$csv" ]; then
   csv=$(mktemp)
   # shellcheck disable=SC2086
-  "$build/bench/automobile_work_precision" ${WP_ARGS:---T 50 --reference-h 1e-5 --tightest-rtol 1e-6} --csv "$csv"
+  "$build/bench/automobile_work_precision" ${WP_ARGS:---T 50 --reference-h 1e-5 --tightest-rtol 1e-7 --atol 1e-10} --csv "$csv"
 fi
 gnuplot <<GP
 set terminal pngcairo size 1000,480
