@@ -16,6 +16,7 @@
 namespace frode::input_delay {
 namespace {
 
+using frode::testing::ExpectAnAdaptiveRun;
 using frode::testing::MaxInterpolatedDifference;
 using frode::testing::Steps;
 
@@ -28,13 +29,16 @@ InputDelayConfig Continuous() {
   return c;
 }
 
-DelayTrajectory Adaptive(double tau, double rtol, HistoryType history = HistoryType::kSoe) {
-  InputDelayConfig c = Continuous();
+DelayTrajectory Adaptive(InputDelayConfig c, Law law, double tau, double rtol, HistoryType history) {
   c.simulation.adaptive = true;
   c.simulation.rtol = rtol;
   c.simulation.atol = 1e-3 * rtol;
   c.simulation.history = history;
-  return SimulateDelay(c, Law::kFogpss, tau);
+  return SimulateDelay(c, law, tau);
+}
+// The default loop (FOGPSS).
+DelayTrajectory Adaptive(double tau, double rtol) {
+  return Adaptive(Continuous(), Law::kFogpss, tau, rtol, HistoryType::kSoe);
 }
 
 // A start at which u(0) = 0 under PSS (y(0) = y_r'(0)/rho, omega = 0, as in
@@ -51,12 +55,7 @@ InputDelayConfig SmoothStart() {
 }
 
 DelayTrajectory SmoothAdaptive(double rtol, HistoryType history) {
-  InputDelayConfig c = SmoothStart();
-  c.simulation.adaptive = true;
-  c.simulation.rtol = rtol;
-  c.simulation.atol = 1e-3 * rtol;
-  c.simulation.history = history;
-  return SimulateDelay(c, Law::kPss, kSmoothTau);
+  return Adaptive(SmoothStart(), Law::kPss, kSmoothTau, rtol, history);
 }
 
 const DelayTrajectory& Reference() {
@@ -74,11 +73,7 @@ TEST(InputDelayAdaptive, AgreesWithAFineUniformDelaySolve) {
   for (double rtol : {1e-4, 1e-6}) {
     const DelayTrajectory tr = SmoothAdaptive(rtol, HistoryType::kSoe);
     ASSERT_TRUE(tr.ok()) << tr.message;
-    EXPECT_TRUE(tr.adaptive);
-    EXPECT_EQ(tr.h, 0.0);
-    EXPECT_EQ(tr.history, HistoryType::kSoe);
-    EXPECT_EQ(tr.accepted_steps + 1, tr.size());
-    EXPECT_DOUBLE_EQ(tr.t.back(), kT);
+    ExpectAnAdaptiveRun(tr, kT);
     // |y| ~ 0.1 .. 1: the error within 5 rtol allows the accumulation of the local errors,
     // not a controller that ignores the tolerance.
     const double e = MaxInterpolatedDifference(tr.t, tr.y, Reference().t, Reference().y);
@@ -106,11 +101,11 @@ TEST(InputDelayAdaptive, RefinesAtTheStartAndWhereTheDelayedInputSwitchesOn) {
 TEST(InputDelayAdaptive, AVanishingDelayGivesTheUndelayedAdaptiveLoop) {
   // y_tau - y_0 = O(tau) (as on the uniform mesh), each on its own adaptive mesh; the
   // lags below the first steps go through the provisional point of the step being solved.
-  const DelayTrajectory undelayed = Adaptive(0.0, 1e-7);
+  const DelayTrajectory undelayed = Adaptive(0.0, 1e-6);
   ASSERT_TRUE(undelayed.ok()) << undelayed.message;
   double previous = 0.0;
   for (double tau : {1.0 / 64, 1.0 / 256}) {
-    const DelayTrajectory tr = Adaptive(tau, 1e-7);
+    const DelayTrajectory tr = Adaptive(tau, 1e-6);
     ASSERT_TRUE(tr.ok()) << tr.message;
     const double d = MaxInterpolatedDifference(tr.t, tr.y, undelayed.t, undelayed.y);
     if (previous > 0.0) {

@@ -16,6 +16,7 @@
 namespace frode::lambda_tracking {
 namespace {
 
+using frode::testing::ExpectAnAdaptiveRun;
 using frode::testing::MaxInterpolatedDifference;
 using frode::testing::Steps;
 
@@ -62,11 +63,7 @@ TEST(LambdaTrackingAdaptive, AgreesWithAFineUniformRunWithinItsTolerance) {
   for (double rtol : {1e-3, 1e-4}) {
     const LambdaTrajectory tr = Adaptive(rtol, HistoryType::kSoe);
     ASSERT_TRUE(tr.ok()) << tr.message;
-    EXPECT_TRUE(tr.adaptive);
-    EXPECT_EQ(tr.h, 0.0);
-    EXPECT_EQ(tr.history, HistoryType::kSoe);
-    EXPECT_EQ(tr.accepted_steps + 1, tr.size());
-    EXPECT_DOUBLE_EQ(tr.t.back(), kT);
+    ExpectAnAdaptiveRun(tr, kT);
     // Measured 0.15 and 0.2 rtol in y (|y| ~ 1), 0.28 and 0.37 rtol max k in k: within
     // 2 rtol of each scale, and not far below it (a reference too coarse to tell).
     const Errors e = MaxErrors(tr);

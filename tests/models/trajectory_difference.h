@@ -9,7 +9,22 @@
 #include <cstddef>
 #include <vector>
 
+#include <gtest/gtest.h>
+
+#include "frode/solvers/history_type.h"
+
 namespace frode::testing {
+
+// What every adaptive model run promises about itself: adaptive, no uniform h, history
+// soe (auto with adaptive), one sample per accepted step plus t0, ending at T.
+template <typename Trajectory>
+void ExpectAnAdaptiveRun(const Trajectory& tr, double T) {
+  EXPECT_TRUE(tr.adaptive);
+  EXPECT_EQ(tr.h, 0.0);
+  EXPECT_EQ(tr.history, HistoryType::kSoe);
+  EXPECT_EQ(tr.accepted_steps + 1, tr.size());
+  EXPECT_DOUBLE_EQ(tr.t.back(), T);
+}
 
 // max_i |v(t_i) - ref(t_i)| over the samples t_i of (t, v) within the reference's span,
 // ref interpolated linearly between its samples (which adds at most h^2 max|ref''| / 8 of
