@@ -41,6 +41,9 @@ std::optional<InputDelayTuningProblem> InputDelayTuningProblem::Create(const inp
   input_delay::InputDelayConfig run = config;
   run.simulation.T = options.T;
   run.simulation.h = options.h;
+  // The residuals are one per sample of the uniform grid h (a config's adaptive mesh would
+  // change their number between evaluations), as T and h come from the tuning options.
+  run.simulation.adaptive = false;
   if (!options.IsValid(&e) || !run.IsValid(&e)) return std::nullopt;
   InputDelayTuningProblem p;
   p.config_ = run;

@@ -28,6 +28,17 @@ TEST(LambdaTrackingTuning, TheBoxIsAdmissibleAndTheConfigRoundTrips) {
   EXPECT_NE(error.find("tuning.b_factors: must be > 0"), std::string::npos) << error;
 }
 
+TEST(LambdaTrackingTuning, AnAdaptiveConfigIsTunedOnTheUniformGrid) {
+  // The residuals are one per uniform sample, so the tuning runs on its own h (as it takes
+  // its own T): a config's simulation.adaptive does not reach the runs.
+  lambda_tracking::LambdaTrackingConfig c;
+  c.simulation.adaptive = true;
+  std::string error;
+  const auto p = LambdaTrackingTuningProblem::Create(c, {}, &error);
+  ASSERT_TRUE(p.has_value()) << error;
+  EXPECT_FALSE(p->ConfigAt(p->ConfigPoint()).simulation.adaptive);
+}
+
 TEST(LambdaTrackingTuning, ShortRunLowersTheObjective) {
   LambdaTrackingTuningOptions o;
   o.T = 5.0;
