@@ -448,6 +448,8 @@ struct MittagLefflerEvaluator::Impl {
   std::vector<Pole> poles;  // scratch
   std::vector<ScaledComplex> parts_scratch;  // of CombineWithResidues
   std::vector<double> term_re_scratch, term_norm_scratch;  // of FirstPowerTerms
+  std::vector<double> exponent_re_scratch, exponent_im_scratch;  // of BuildContour
+  std::vector<Complex> exponential_scratch;
 
   Impl(double a, double b, double g) : alpha(a), beta(b), gamma(g) {
     integer_gamma = IsInteger(gamma) && gamma >= 1.0 && gamma <= 64.0;
@@ -910,7 +912,7 @@ struct MittagLefflerEvaluator::Impl {
   }
 
   void BuildContour(const ContourParameters& parameters, double log_tolerance,
-                    Contour* contour) const {
+                    Contour* contour) {
     contour->parameters = parameters;
     contour->log_tolerance = log_tolerance;
     const double mu = parameters.mu, h = parameters.h;
@@ -923,15 +925,33 @@ struct MittagLefflerEvaluator::Impl {
     const double s_exponent = integer_gamma ? alpha : -alpha;
     const std::vector<Complex>& shape = ParabolaLogShape(h, n);
     // The parabola is symmetric about the real axis and the parameters are real, so the
-    // node at -u is the conjugate of the node at u: half the complex exponentials.
+    // node at -u is the conjugate of the node at u: half the complex exponentials. The
+    // exponents of s^alpha (nodes 0..n) and of e^s s^power (n+1..2n+1) first, then their
+    // exponentials in one vectorised pass.
+    const int count = n + 1;
+    exponent_re_scratch.resize(2 * count);
+    exponent_im_scratch.resize(2 * count);
+    exponential_scratch.resize(2 * count);
+    double* re = exponent_re_scratch.data();
+    double* im = exponent_im_scratch.data();
     for (int k = 0; k <= n; ++k) {
       const double u = h * k;
       const Complex log_s = log_mu + shape[k];
       const Complex s(mu * (1.0 - u * u), 2.0 * mu * u);
+      const Complex pow_exponent = s_exponent * log_s;
+      const Complex weight_exponent = s - contour->shift + power * log_s;
+      re[k] = pow_exponent.real();
+      im[k] = pow_exponent.imag();
+      re[count + k] = weight_exponent.real();
+      im[count + k] = weight_exponent.imag();
+    }
+    const Complex* exponentials = exponential_scratch.data();
+    internal::ExpComplexMany(re, im, exponential_scratch.data(), 2 * count);
+    for (int k = 0; k <= n; ++k) {
+      const double u = h * k;
       const Complex jacobian = (h / kPi) * mu * Complex(1.0, u);
-      contour->s_pow[k + n] = internal::ExpComplex(s_exponent * log_s);
-      contour->weight[k + n] =
-          MultiplyFinite(jacobian, internal::ExpComplex(s - contour->shift + power * log_s));
+      contour->s_pow[k + n] = exponentials[k];
+      contour->weight[k + n] = MultiplyFinite(jacobian, exponentials[count + k]);
       contour->s_pow[n - k] = std::conj(contour->s_pow[k + n]);
       contour->weight[n - k] = std::conj(contour->weight[k + n]);
     }

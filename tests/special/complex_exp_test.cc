@@ -1,5 +1,7 @@
 // internal::ExpComplex, the contour's and residues' e^w, against std::exp: the header
-// promises the same value bit for bit, in the fast range and outside it.
+// promises the same value bit for bit, in the fast range and outside it. And
+// internal::ExpComplexMany, the contour nodes' e^w: within 2 ulp of |e^w| in its range,
+// std::exp's value outside it.
 #include "frode/special/complex_exp.h"
 
 #include <cmath>
@@ -7,6 +9,7 @@
 #include <cstring>
 #include <limits>
 #include <random>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -55,6 +58,75 @@ TEST(ExpComplex, IsStdExpBitForBitAtTheEdgesOfItsRange) {
       }
       EXPECT_TRUE(SameBits(fast, reference)) << w << ": " << fast << " vs " << reference;
     }
+  }
+}
+
+// Largest difference of the parts from std::exp's, in units of eps |e^w|.
+double WorstError(const std::vector<double>& re, const std::vector<double>& im) {
+  std::vector<Complex> out(re.size());
+  ExpComplexMany(re.data(), im.data(), out.data(), static_cast<int>(re.size()));
+  double worst = 0.0;
+  for (std::size_t k = 0; k < re.size(); ++k) {
+    const Complex reference = std::exp(Complex(re[k], im[k]));
+    const double modulus = std::abs(reference);
+    if (!(modulus >= std::numeric_limits<double>::min())) {
+      // Underflowed: no more than the smallest normal magnitude either way.
+      EXPECT_LE(std::abs(out[k]), 2 * std::numeric_limits<double>::min()) << re[k];
+      continue;
+    }
+    const double error = std::max(std::abs(out[k].real() - reference.real()),
+                                  std::abs(out[k].imag() - reference.imag()));
+    worst = std::max(worst, error / (std::numeric_limits<double>::epsilon() * modulus));
+  }
+  return worst;
+}
+
+TEST(ExpComplexMany, IsWithinTwoUlpOfStdExpOnContourArguments) {
+  // Re over the whole fast range (and small |Re| densely, where most nodes are), Im from
+  // 1e-12 to the range limit 1e5, both signs; odd lengths exercise the vector loop's tail.
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  std::vector<double> re, im;
+  for (int i = 0; i < 100001; ++i) {
+    re.push_back(i % 3 == 0 ? -2.0 + 4.0 * unit(rng) : -760.0 + 1469.0 * unit(rng));
+    im.push_back(std::copysign(std::pow(10.0, -12.0 + 17.0 * unit(rng)), unit(rng) - 0.5));
+  }
+  const double worst = WorstError(re, im);
+  EXPECT_LE(worst, 2.0);
+  EXPECT_GT(worst, 0.0);  // it is not std::exp: the test measures the kernels
+}
+
+TEST(ExpComplexMany, NearMultiplesOfHalfPiAndAtTheEdgesOfTheRange) {
+  // Im next to k pi/2, where the reduction cancels, and the ends of the exp range.
+  std::vector<double> re, im;
+  for (int k = -40000; k <= 40000; k += 7) {
+    for (double offset : {-1e-9, 0.0, 3e-13, 1e-5}) {
+      re.push_back(0.25);
+      im.push_back(k * 1.5707963267948966 + offset);
+    }
+  }
+  for (double x : {-1400.0, -745.0, -708.4, -1e-300, 0.0, 1e-300, 1.0, 700.0, 709.0}) {
+    re.push_back(x);
+    im.push_back(1.0);
+  }
+  EXPECT_LE(WorstError(re, im), 2.0);
+}
+
+TEST(ExpComplexMany, OutsideItsRangeIsStdExp) {
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+  const std::vector<double> re = {710.0, 1e300, -1401.0, -1e300, -kInf, kInf, kNaN, 0.5, 0.5, 0.5};
+  const std::vector<double> im = {1.0, 2.0, 3.0, 0.5, 1.0, 0.0, 1.0, 1.1e5, -1e22, kNaN};
+  std::vector<Complex> out(re.size());
+  ExpComplexMany(re.data(), im.data(), out.data(), static_cast<int>(re.size()));
+  for (std::size_t k = 0; k < re.size(); ++k) {
+    const Complex reference = std::exp(Complex(re[k], im[k]));
+    if (std::isnan(reference.real()) || std::isnan(reference.imag())) {
+      EXPECT_EQ(std::isnan(out[k].real()), std::isnan(reference.real())) << k;
+      EXPECT_EQ(std::isnan(out[k].imag()), std::isnan(reference.imag())) << k;
+      continue;
+    }
+    EXPECT_TRUE(SameBits(out[k], reference)) << k << ": " << out[k] << " vs " << reference;
   }
 }
 
