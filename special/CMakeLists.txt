@@ -20,3 +20,8 @@ frode_set_warnings(frode_special)
 # double_double.h, complex_exp.h and mittag_leffler_multiprecision.h are internal
 # (namespace internal).
 frode_install_headers(special PUBLIC mittag_leffler.h)
+
+# The evaluation loops take square roots of squared moduli (never negative): without errno
+# they are one instruction each and the contour sums vectorise. Values are unchanged (sqrt
+# is exact in IEEE arithmetic either way); nothing in special/ reads errno.
+set_source_files_properties(mittag_leffler.cc PROPERTIES COMPILE_OPTIONS -fno-math-errno)

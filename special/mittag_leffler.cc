@@ -447,7 +447,6 @@ struct MittagLefflerEvaluator::Impl {
   std::unordered_map<std::uint64_t, ContourParameters> parameter_cache;
   std::vector<Pole> poles;  // scratch
   std::vector<ScaledComplex> parts_scratch;  // of CombineWithResidues
-  std::vector<double> term_re_scratch, term_norm_scratch;  // of FirstPowerTerms
   std::vector<double> exponent_re_scratch, exponent_im_scratch;  // of BuildContour
   std::vector<Complex> exponential_scratch;
 
@@ -970,27 +969,43 @@ struct MittagLefflerEvaluator::Impl {
     return *scratch;
   }
 
-  // The trapezoidal rule on a cached contour (times exp(-shift)), with its error measures.
-  // Real part and squared modulus of w_k / (s_pow_k - z) for real z, k = 1..n, into the scratch
-  // arrays: the arithmetic of ContourSum's term() for m = 1, operation for operation.
-  void FirstPowerTerms(const Contour& contour, double zr) {
+  // Real z and gamma = 1 (the time grids): the terms w_k / (s_pow_k - z), k = 1..n, of the
+  // upper half (the lower half holds their conjugates), summed over the even and the odd k
+  // separately: two independent sums the compiler keeps in the two lanes of a vector
+  // register (one division and one square root for both), and the even one is the
+  // step-2h rule the error estimate needs anyway. Returns {sum Re t, sum |t|} per parity.
+  struct ParitySums {
+    double re[2] = {0.0, 0.0};  // [0]: even k, [1]: odd k
+    double abs[2] = {0.0, 0.0};
+  };
+  static ParitySums FirstPowerParitySums(const Contour& contour, double zr) {
     const int n = contour.parameters.n;
     const Complex* sp = contour.s_pow.data() + n;
     const Complex* w = contour.weight.data() + n;
-    term_re_scratch.resize(n + 1);
-    term_norm_scratch.resize(n + 1);
-    double* out_re = term_re_scratch.data();
-    double* out_norm = term_norm_scratch.data();
-    for (int k = 1; k <= n; ++k) {
-      const double dr = sp[k].real() - zr, di = sp[k].imag() - 0.0;
+    ParitySums sums;
+    auto add = [&](int k, int lane) {
+      const double dr = sp[k].real() - zr, di = sp[k].imag();
       const double inv = 1.0 / (dr * dr + di * di);
       const double qr = dr * inv, qi = -di * inv;
       const double wr = w[k].real(), wi = w[k].imag();
       const double tr = wr * qr - wi * qi, ti = wr * qi + wi * qr;
-      out_re[k] = tr;
-      out_norm[k] = tr * tr + ti * ti;  // the square root in the (scalar) sum loop: sqrt's
-                                        // errno path keeps this loop from vectorising
+      sums.re[lane] += tr;
+      sums.abs[lane] += std::sqrt(tr * tr + ti * ti);
+    };
+    int k = 1;
+    for (; k + 1 <= n; k += 2) {
+      add(k + 1, 0);
+      add(k, 1);
     }
+    if (k == n) add(k, 1);
+    return sums;
+  }
+
+  // |w_k / (s_pow_k - z)^m|, for the end terms of the real-z rule.
+  double AbsTerm(const Contour& contour, int k, double zr) const {
+    const int n = contour.parameters.n;
+    const Complex d = contour.s_pow[k + n] - zr;
+    return std::sqrt(std::norm(contour.weight[k + n])) / std::pow(std::sqrt(std::norm(d)), m);
   }
 
   ContourRule<double> ContourSum(const Contour& contour, Complex z) {
@@ -1022,26 +1037,23 @@ struct MittagLefflerEvaluator::Impl {
       l1 = std::abs(t0);
       // |t| as sqrt(norm): std::abs (hypot) guards against an overflow that cannot happen
       // for these terms, and cost a third of a time-grid evaluation.
-      // The time-grid case (gamma = 1): the terms first, in a loop the compiler vectorises
-      // (two nodes per division and square root), then the sums in the order of the
-      // general loop below, so the values are the same bit for bit.
-      const bool split = integer_gamma && m == 1;
-      if (split) FirstPowerTerms(contour, zr);
-      for (int k = 1; k <= n; ++k) {
-        double t_re, abs_t;
-        if (split) {
-          t_re = term_re_scratch[k];
-          abs_t = std::sqrt(term_norm_scratch[k]);
-        } else {
+      if (integer_gamma && m == 1) {
+        const ParitySums sums = FirstPowerParitySums(contour, zr);
+        re += 2.0 * (sums.re[0] + sums.re[1]);
+        even_re += 2.0 * sums.re[0];
+        l1 += 2.0 * (sums.abs[0] + sums.abs[1]);
+        out.end_terms = 2.0 * AbsTerm(contour, n, zr);
+        if (n >= 2) out.next_to_end_terms = 2.0 * AbsTerm(contour, n - 1, zr);
+      } else {
+        for (int k = 1; k <= n; ++k) {
           const Complex t = term(k);
-          t_re = t.real();
-          abs_t = std::sqrt(std::norm(t));
+          const double abs_t = std::sqrt(std::norm(t));
+          re += 2.0 * t.real();
+          if ((k & 1) == 0) even_re += 2.0 * t.real();
+          l1 += 2.0 * abs_t;
+          if (k == n) out.end_terms = 2.0 * abs_t;
+          if (k == n - 1) out.next_to_end_terms = 2.0 * abs_t;
         }
-        re += 2.0 * t_re;
-        if ((k & 1) == 0) even_re += 2.0 * t_re;
-        l1 += 2.0 * abs_t;
-        if (k == n) out.end_terms = 2.0 * abs_t;
-        if (k == n - 1) out.next_to_end_terms = 2.0 * abs_t;
       }
     } else {
       for (int k = -n; k <= n; ++k) {
