@@ -127,10 +127,21 @@ struct ScaledComplex {
   double log_scale = 0.0;
 };
 
+// |c| as sqrt(norm c) wherever the squares neither overflow nor underflow (within an ulp
+// of std::abs, whose hypot costs ~50 instructions and ran ~12 times per value of a time
+// grid), otherwise std::abs. For error estimates, stopping tests and decisions between
+// methods; the pole locations, which set values, keep std::abs.
+inline double Modulus(Complex c) {
+  const double n = std::norm(c);
+  return n >= std::numeric_limits<double>::min() && n <= std::numeric_limits<double>::max()
+             ? std::sqrt(n)
+             : std::abs(c);
+}
+
 // |mantissa| e^{log_scale} without overflowing in e^{log_scale} alone when the product is
 // representable (values near DBL_MAX keep a finite error estimate).
 double Magnitude(const ScaledComplex& x) {
-  const double m = std::abs(x.mantissa);
+  const double m = Modulus(x.mantissa);
   return m == 0.0 ? 0.0 : std::exp(std::log(m) + x.log_scale);
 }
 
@@ -529,7 +540,7 @@ struct MittagLefflerEvaluator::Impl {
     const double log_term = std::abs(std::log(std::abs(z))) / alpha + 2.0;
     for (std::size_t i = first; i < poles.size(); ++i) {
       const Pole& pole = poles[i];
-      const double abs_s = std::abs(pole.s);
+      const double abs_s = Modulus(pole.s);
       ScaledComplex r;
       double relative;
       if (extended) {
@@ -561,7 +572,7 @@ struct MittagLefflerEvaluator::Impl {
     double rounding = AddResidues(z, first_pole, false, &parts);
     MittagLefflerResult result = Combine(parts, method, 0.0);
     if (result.status == MittagLefflerStatus::kOverflow) return result;
-    if (rounding > std::max(kExtendedResidueTrigger * std::abs(result.value), other_error)) {
+    if (rounding > std::max(kExtendedResidueTrigger * Modulus(result.value), other_error)) {
       parts.resize(fixed);
       rounding = AddResidues(z, first_pole, true, &parts);
       result = Combine(parts, method, 0.0);
@@ -604,7 +615,7 @@ struct MittagLefflerEvaluator::Impl {
 
   // Sums the series; returns false if it does not converge or cancels too much.
   bool Series(Complex z, Complex* value, double* error) {
-    const double az = std::abs(z);
+    const double az = Modulus(z);
     Complex sum = 0.0, power = 1.0;
     double abs_sum = 0.0;
     int small_in_a_row = 0;
@@ -617,7 +628,7 @@ struct MittagLefflerEvaluator::Impl {
       abs_sum += abs_term;
       // Stop once the terms are negligible and past the hump of (gamma)_k / Gamma.
       const double x = alpha * k + beta;
-      if (abs_term <= 0.25 * kEps * std::abs(sum) && x > 1.0 && k > gamma) {
+      if (abs_term <= 0.25 * kEps * Modulus(sum) && x > 1.0 && k > gamma) {
         if (++small_in_a_row >= 2) break;
       } else {
         small_in_a_row = 0;
@@ -655,7 +666,7 @@ struct MittagLefflerEvaluator::Impl {
   // fall below eps before they start to grow.
   bool AsymptoticAlgebraic(Complex z, Complex* value, double* error) {
     const Complex w = 1.0 / z;
-    const double aw = std::abs(w);
+    const double aw = Modulus(w);
     Complex sum = 0.0, power = 1.0;
     double abs_sum = 0.0, previous = kInf;
     bool converged = false;
@@ -664,12 +675,12 @@ struct MittagLefflerEvaluator::Impl {
     for (std::size_t k = 0;; ++k) {
       if (k == asymptotic.values.size() && !NextAsymptoticCoefficient()) break;
       const Complex term = asymptotic.values[k] * power;
-      const double abs_term = std::abs(term);
+      const double abs_term = Modulus(term);
       sum += term;
       abs_sum += abs_term;
       // Converged after two negligible terms in a row: 1/Gamma(beta - alpha(gamma + k))
       // vanishes for isolated k (beta = alpha makes the first term zero).
-      if (k >= 1 && abs_term < previous && abs_term <= 0.25 * kEps * std::abs(sum)) {
+      if (k >= 1 && abs_term < previous && abs_term <= 0.25 * kEps * Modulus(sum)) {
         if (++negligible >= 2) {
           converged = true;
           terms_used = k + 1;
@@ -714,7 +725,7 @@ struct MittagLefflerEvaluator::Impl {
     const double x = beta - alpha * (gamma + next);
     const double log_next_term =
         log_rising + std::lgamma(1.0 - x) - std::log(kPi) + next * std::log(aw);
-    const double radius = std::pow(std::abs(z), 1.0 / alpha);
+    const double radius = std::pow(Modulus(z), 1.0 / alpha);
     const int k_min = static_cast<int>(std::floor(-alpha / 2.0 - theta / (2.0 * kPi)));
     const int k_max = static_cast<int>(std::ceil(alpha / 2.0 - theta / (2.0 * kPi)));
     double remainder = kInf;
@@ -740,10 +751,10 @@ struct MittagLefflerEvaluator::Impl {
       if (!bounded) continue;
       const double log_bound = log_next_term - std::max(1.0, gamma) * std::log(c) +
                                (x - 1.0) * std::log(std::cos(psi));
-      remainder = std::min(remainder, std::abs(prefactor) * std::exp(log_bound) + swept);
+      remainder = std::min(remainder, Modulus(prefactor) * std::exp(log_bound) + swept);
       if (psi == 0.0 && c >= 0.25) break;  // turning the rays cannot gain much more
     }
-    *error = remainder + 4.0 * kEps * std::abs(prefactor) * abs_sum;
+    *error = remainder + 4.0 * kEps * Modulus(prefactor) * abs_sum;
     return true;
   }
 
@@ -1085,7 +1096,7 @@ struct MittagLefflerEvaluator::Impl {
     result.method = method;
     double top = -kInf;
     for (const ScaledComplex& p : parts) {
-      if (std::abs(p.mantissa) > 0.0) top = std::max(top, p.log_scale);
+      if (Modulus(p.mantissa) > 0.0) top = std::max(top, p.log_scale);
     }
     if (top == -kInf) {
       result.value = 0.0;
@@ -1094,7 +1105,7 @@ struct MittagLefflerEvaluator::Impl {
     }
     Complex sum = 0.0;
     for (const ScaledComplex& p : parts) sum += p.mantissa * std::exp(p.log_scale - top);
-    const double magnitude = std::abs(sum);
+    const double magnitude = Modulus(sum);
     if (magnitude > 0.0 && std::log(magnitude) + top > kLogMax) {
       result.value = DirectedInfinity(sum);
       result.status = MittagLefflerStatus::kOverflow;
@@ -1123,7 +1134,7 @@ struct MittagLefflerEvaluator::Impl {
     }
     MittagLefflerResult result = LaplaceInRegion(z, region);
     if (result.status == MittagLefflerStatus::kOverflow ||
-        result.error_estimate <= kOtherRegionsTrigger * std::abs(result.value)) {
+        result.error_estimate <= kOtherRegionsTrigger * Modulus(result.value)) {
       return result;
     }
     // The region with the fewest nodes can leave the value as a small difference of the
@@ -1170,7 +1181,7 @@ struct MittagLefflerEvaluator::Impl {
     constexpr double kLogEpsExtended = -44.3614195558365;  // log(2^-64)
     constexpr Real kEpsExtended = 1.0842021724855044340e-19L;
     if (!integer_gamma) return false;
-    const double magnitude = std::abs(double_result.value);
+    const double magnitude = Modulus(double_result.value);
     if (!(magnitude > 0.0) || !std::isfinite(double_result.error_estimate)) return false;
     // How far the double pass cancelled: its estimate is about 2 eps sum|terms|.
     const double cancellation =
@@ -1298,7 +1309,7 @@ struct MittagLefflerEvaluator::Impl {
   // points of non-integer gamma, which no contour left of them can avoid. Replaces the
   // result only if its estimate is smaller.
   static bool MultiprecisionApplies(double alpha, Complex z) {
-    return std::pow(std::abs(z), 1.0 / alpha) <= kMultiprecisionMaxScaledModulus;
+    return std::pow(Modulus(z), 1.0 / alpha) <= kMultiprecisionMaxScaledModulus;
   }
 #if FRODE_WITH_MULTIPRECISION
   void MultiprecisionFallback(Complex z, MittagLefflerResult* result) {
@@ -1408,10 +1419,10 @@ struct MittagLefflerEvaluator::Impl {
     // Near 0 the residues of the rational case cancel (they grow like |z|^{-k/alpha} for
     // the k-th derivative): the series is tried first there, as in the general case.
     bool series_done = false;
-    if (rational && std::abs(z) <= kSeriesRadius) {
+    if (rational && Modulus(z) <= kSeriesRadius) {
       Complex value;
       double error;
-      if (Series(z, &value, &error) && error <= 1e-14 * std::abs(value)) {
+      if (Series(z, &value, &error) && error <= 1e-14 * Modulus(value)) {
         result.value = value;
         result.error_estimate = error;
         result.method = MittagLefflerMethod::kSeries;
@@ -1424,12 +1435,12 @@ struct MittagLefflerEvaluator::Impl {
     } else if (rational) {
       result = ResidueSum(z);
     } else {
-      const double az = std::abs(z);
+      const double az = Modulus(z);
       bool done = false;
       if (az <= kSeriesRadius || SeriesConvergesFast(az)) {
         Complex value;
         double error;
-        if (Series(z, &value, &error) && error <= 1e-14 * std::abs(value)) {
+        if (Series(z, &value, &error) && error <= 1e-14 * Modulus(value)) {
           result.value = value;
           result.error_estimate = error;
           result.method = MittagLefflerMethod::kSeries;
@@ -1448,7 +1459,7 @@ struct MittagLefflerEvaluator::Impl {
           // E_{1.75,1.75}(-1000) = 1e-7, the expansion rounds at eps relative to the parts
           // but the contour's quadrature error is 1e-15 relative to its own integral.
           done = expansion.status == MittagLefflerStatus::kOverflow ||
-                 algebraic_error <= 1e-15 * std::abs(expansion.value);
+                 algebraic_error <= 1e-15 * Modulus(expansion.value);
           if (!done) {
             result = Laplace(z);
             if (!(result.error_estimate <= expansion.error_estimate)) result = expansion;
@@ -1464,14 +1475,14 @@ struct MittagLefflerEvaluator::Impl {
     // fallbacks below compete with it and the final check withholds it if none wins.
     if (std::isnan(result.error_estimate)) result.error_estimate = kInf;
     if (certified && result.status != MittagLefflerStatus::kOverflow &&
-        !(result.error_estimate <= kMultiprecisionTrigger * std::abs(result.value))) {
+        !(result.error_estimate <= kMultiprecisionTrigger * Modulus(result.value))) {
       // The extended contour first, while the series has no cached coefficients: it costs
       // 30-300 us, the series' first call 0.4-2.4 ms, but a cached series call 15-190 us,
       // so an evaluator that keeps falling back (a time grid through zeros of E) turns to
       // the series after its first few.
       const bool series_first = ++fallbacks > kExtendedContourFallbacks;
       if (series_first) MultiprecisionFallback(z, &result);
-      if (!(result.error_estimate <= kMultiprecisionTrigger * std::abs(result.value))) {
+      if (!(result.error_estimate <= kMultiprecisionTrigger * Modulus(result.value))) {
         MittagLefflerResult extended;
         if (LaplaceExtended(z, result, &extended) &&
             extended.error_estimate < result.error_estimate) {
@@ -1479,14 +1490,14 @@ struct MittagLefflerEvaluator::Impl {
         }
       }
       if (!series_first &&
-          !(result.error_estimate <= kMultiprecisionTrigger * std::abs(result.value))) {
+          !(result.error_estimate <= kMultiprecisionTrigger * Modulus(result.value))) {
         MultiprecisionFallback(z, &result);
       }
 #if !FRODE_WITH_MULTIPRECISION
       // Where a full build would have run the series, the certified 1e-13 is not reached:
       // say so, with the estimate, rather than return kOk.
       if (result.status == MittagLefflerStatus::kOk && MultiprecisionApplies(alpha, z) &&
-          !(result.error_estimate <= kMultiprecisionTrigger * std::abs(result.value))) {
+          !(result.error_estimate <= kMultiprecisionTrigger * Modulus(result.value))) {
         std::ostringstream msg;
         msg << "certified accuracy unavailable: frode was built without the multiprecision "
                "series (FRODE_WITH_MULTIPRECISION=OFF); estimated relative error "
@@ -1500,8 +1511,8 @@ struct MittagLefflerEvaluator::Impl {
     // the imaginary part is round-off of complex residues (e.g. polar(r, pi)).
     if (z.imag() == 0.0) result.value.imag(0.0);
     if (result.status == MittagLefflerStatus::kOk &&
-        !(result.error_estimate <= kReportedRelativeTolerance * std::abs(result.value)) &&
-        std::abs(result.value) > 1e-290) {
+        !(result.error_estimate <= kReportedRelativeTolerance * Modulus(result.value)) &&
+        Modulus(result.value) > 1e-290) {
       result.status = MittagLefflerStatus::kReducedAccuracy;
       result.message = std::string("estimated relative error ") +
                        std::to_string(result.error_estimate / std::abs(result.value)) +
@@ -1525,7 +1536,7 @@ struct MittagLefflerEvaluator::Impl {
       return result;
     }
     if (result.status == MittagLefflerStatus::kReducedAccuracy &&
-        !(result.error_estimate <= kWithheldRelativeError * std::abs(result.value))) {
+        !(result.error_estimate <= kWithheldRelativeError * Modulus(result.value))) {
       std::ostringstream msg;
       msg << "no accurate value: the estimated error " << result.error_estimate
           << " exceeds 1e-2 of the computed magnitude " << std::abs(result.value)
