@@ -458,8 +458,6 @@ struct MittagLefflerEvaluator::Impl {
   std::unordered_map<std::uint64_t, ContourParameters> parameter_cache;
   std::vector<Pole> poles;  // scratch
   std::vector<ScaledComplex> parts_scratch;  // of CombineWithResidues
-  std::vector<double> exponent_re_scratch, exponent_im_scratch;  // of BuildContour
-  std::vector<Complex> exponential_scratch;
 
   Impl(double a, double b, double g) : alpha(a), beta(b), gamma(g) {
     integer_gamma = IsInteger(gamma) && gamma >= 1.0 && gamma <= 64.0;
@@ -468,6 +466,26 @@ struct MittagLefflerEvaluator::Impl {
     const double n = alpha * gamma - beta;
     rational = integer_gamma && (alpha == 1.0 || alpha == 2.0) && IsInteger(n) && n >= 0.0;
     if (integer_gamma) BuildResiduePolynomial();
+  }
+
+  // The state of a new Impl(a, b, g) in this one, keeping the storage of its tables,
+  // caches and scratch vectors: the free functions' cache recycles its least recently used
+  // evaluator this way when parameters change on every call, which saves ~20 allocations
+  // per call (a tenth of such a call). Everything that depends on the parameters is
+  // rebuilt or cleared, so a recycled evaluator gives what a fresh one gives, bit for bit.
+  void Reset(double a, double b, double g) {
+    Impl fresh(a, b, g);
+    auto recycle = [](auto& from, auto& to) {
+      from.clear();
+      to.swap(from);
+    };
+    recycle(series.values, fresh.series.values);
+    recycle(asymptotic.values, fresh.asymptotic.values);
+    recycle(contours, fresh.contours);
+    recycle(parameter_cache, fresh.parameter_cache);
+    recycle(poles, fresh.poles);
+    recycle(parts_scratch, fresh.parts_scratch);
+    *this = std::move(fresh);
   }
 
   // E^m_{alpha,beta} = (1/(m-1)!) d^{m-1}/dz^{m-1} E_{alpha,beta'} with
@@ -606,6 +624,7 @@ struct MittagLefflerEvaluator::Impl {
       const double lg = lgamma_r(x, &sign);
       c = sign * std::exp(series.log_rising - lg);
     }
+    if (series.values.empty()) series.values.reserve(32);  // one allocation, not six
     series.values.push_back(c);
     // Past x = 2 a zero coefficient means all further terms underflow.
     series.complete = (c == 0.0 && x > 2.0) ||
@@ -651,6 +670,7 @@ struct MittagLefflerEvaluator::Impl {
     if (asymptotic.complete) return false;
     AdvanceLogRising(&asymptotic);
     const double x = beta - alpha * (gamma + asymptotic.values.size());
+    if (asymptotic.values.empty()) asymptotic.values.reserve(32);
     asymptotic.values.push_back(std::exp(asymptotic.log_rising) * ReciprocalGamma(x));
     asymptotic.complete =
         asymptotic.values.size() >= static_cast<std::size_t>(kMaxAsymptoticTerms);
@@ -938,12 +958,15 @@ struct MittagLefflerEvaluator::Impl {
     // node at -u is the conjugate of the node at u: half the complex exponentials. The
     // exponents of s^alpha (nodes 0..n) and of e^s s^power (n+1..2n+1) first, then their
     // exponentials in one vectorised pass.
+    // Per thread, not per evaluator: an evaluator for one value would allocate them anew.
+    thread_local std::vector<double> exponent_re, exponent_im;
+    thread_local std::vector<Complex> exponential;
     const int count = n + 1;
-    exponent_re_scratch.resize(2 * count);
-    exponent_im_scratch.resize(2 * count);
-    exponential_scratch.resize(2 * count);
-    double* re = exponent_re_scratch.data();
-    double* im = exponent_im_scratch.data();
+    exponent_re.resize(2 * count);
+    exponent_im.resize(2 * count);
+    exponential.resize(2 * count);
+    double* re = exponent_re.data();
+    double* im = exponent_im.data();
     for (int k = 0; k <= n; ++k) {
       const double u = h * k;
       const Complex log_s = log_mu + shape[k];
@@ -955,8 +978,8 @@ struct MittagLefflerEvaluator::Impl {
       re[count + k] = weight_exponent.real();
       im[count + k] = weight_exponent.imag();
     }
-    const Complex* exponentials = exponential_scratch.data();
-    internal::ExpComplexMany(re, im, exponential_scratch.data(), 2 * count);
+    const Complex* exponentials = exponential.data();
+    internal::ExpComplexMany(re, im, exponential.data(), 2 * count);
     for (int k = 0; k <= n; ++k) {
       const double u = h * k;
       const Complex jacobian = (h / kPi) * mu * Complex(1.0, u);
@@ -1549,14 +1572,34 @@ struct MittagLefflerEvaluator::Impl {
   }
 };
 
+namespace {
+bool ValidParameters(double alpha, double beta, double gamma) {
+  return alpha > 0.0 && std::isfinite(alpha) && std::isfinite(beta) && gamma > 0.0 &&
+         std::isfinite(gamma);
+}
+}  // namespace
+
 MittagLefflerEvaluator::MittagLefflerEvaluator(double alpha, double beta, double gamma,
                                                MittagLefflerAccuracy accuracy)
     : alpha_(alpha), beta_(beta), gamma_(gamma), accuracy_(accuracy) {
-  if (alpha > 0.0 && std::isfinite(alpha) && std::isfinite(beta) && gamma > 0.0 &&
-      std::isfinite(gamma)) {
+  if (ValidParameters(alpha, beta, gamma)) {
     impl_ = std::make_unique<Impl>(alpha, beta, gamma);
     impl_->certified = accuracy == MittagLefflerAccuracy::kCertified;
   }
+}
+
+void MittagLefflerEvaluator::Reset(double alpha, double beta, double gamma,
+                                   MittagLefflerAccuracy accuracy) {
+  if (!impl_ || !ValidParameters(alpha, beta, gamma)) {
+    *this = MittagLefflerEvaluator(alpha, beta, gamma, accuracy);
+    return;
+  }
+  alpha_ = alpha;
+  beta_ = beta;
+  gamma_ = gamma;
+  accuracy_ = accuracy;
+  impl_->Reset(alpha, beta, gamma);
+  impl_->certified = accuracy == MittagLefflerAccuracy::kCertified;
 }
 MittagLefflerEvaluator::~MittagLefflerEvaluator() = default;
 MittagLefflerEvaluator::MittagLefflerEvaluator(MittagLefflerEvaluator&&) noexcept = default;
@@ -1595,12 +1638,11 @@ std::size_t MittagLefflerEvaluator::NumCachedContours() const {
   return impl_ ? impl_->contours.size() : 0;
 }
 
-namespace {
-
 // A few evaluators per thread, most recently used first, so that repeated free-function
-// calls with the same parameters reuse coefficient tables and contours.
-MittagLefflerEvaluator& CachedEvaluator(double alpha, double beta, double gamma,
-                                        MittagLefflerAccuracy accuracy) {
+// calls with the same parameters reuse coefficient tables and contours. (A friend of the
+// evaluator, for Reset.)
+MittagLefflerEvaluator& CachedMittagLefflerEvaluator(double alpha, double beta, double gamma,
+                                                     MittagLefflerAccuracy accuracy) {
   constexpr std::size_t kSlots = 4;
   thread_local std::vector<MittagLefflerEvaluator> slots;
   for (std::size_t i = 0; i < slots.size(); ++i) {
@@ -1612,12 +1654,15 @@ MittagLefflerEvaluator& CachedEvaluator(double alpha, double beta, double gamma,
       return slots.front();
     }
   }
-  if (slots.size() >= kSlots) slots.pop_back();
-  slots.insert(slots.begin(), MittagLefflerEvaluator(alpha, beta, gamma, accuracy));
+  if (slots.size() >= kSlots) {
+    // The least recently used evaluator becomes the new one, its storage recycled.
+    std::rotate(slots.begin(), slots.end() - 1, slots.end());
+    slots.front().Reset(alpha, beta, gamma, accuracy);
+  } else {
+    slots.insert(slots.begin(), MittagLefflerEvaluator(alpha, beta, gamma, accuracy));
+  }
   return slots.front();
 }
-
-}  // namespace
 
 const char* ToString(MittagLefflerAccuracy accuracy) {
   switch (accuracy) {
@@ -1630,7 +1675,7 @@ const char* ToString(MittagLefflerAccuracy accuracy) {
 MittagLefflerResult MittagLefflerWithStatus(double alpha, double beta, double gamma,
                                             std::complex<double> z,
                                             MittagLefflerAccuracy accuracy) {
-  return CachedEvaluator(alpha, beta, gamma, accuracy).Evaluate(z);
+  return CachedMittagLefflerEvaluator(alpha, beta, gamma, accuracy).Evaluate(z);
 }
 
 std::complex<double> MittagLeffler(double alpha, double beta, double gamma,

@@ -166,6 +166,14 @@ class MittagLefflerEvaluator {
 
  private:
   struct Impl;
+  // The state of MittagLefflerEvaluator(alpha, beta, gamma, accuracy), reusing this one's
+  // storage: for the free functions' thread_local cache, which recycles its least recently
+  // used evaluator when the parameters change.
+  void Reset(double alpha, double beta, double gamma, MittagLefflerAccuracy accuracy);
+  friend MittagLefflerEvaluator& CachedMittagLefflerEvaluator(double alpha, double beta,
+                                                              double gamma,
+                                                              MittagLefflerAccuracy accuracy);
+
   double alpha_;
   double beta_;
   double gamma_;
