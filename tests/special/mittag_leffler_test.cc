@@ -376,6 +376,45 @@ TEST(MittagLeffler, CoefficientsComputedOnDemandDoNotDependOnTheOrderOfEvaluatio
   }
 }
 
+// The free functions keep four evaluators per thread and, when the parameters change,
+// recycle the least recently used one (its tables, caches and scratch storage reused). A
+// recycled evaluator must give what a fresh one gives, bit for bit: six parameter sets in
+// turn (one invalid) make every call a recycling, with z in the series, expansion and
+// contour ranges and one certified fallback (E_{0.767,-1}(-12.6), the extended contour).
+TEST(MittagLeffler, RecycledCacheEvaluatorsGiveTheValuesOfFreshOnes) {
+  struct Parameters {
+    double alpha, beta, gamma;
+  };
+  const Parameters sets[] = {{0.6, 1.0, 1.0},  {1.3, 0.5, 2.5},  {0.9, -1.0, 0.7},
+                             {-1.0, 1.0, 1.0}, {1.75, 1.75, 1.0}, {0.76688150415157852, -1.0, 1.0}};
+  const Complex zs[] = {{0.3, 0.2}, {-12.618332630288203, 0.0}, {40.0, 30.0}, {-500.0, 0.0},
+                        {2.0, -3.0}};
+  auto same = [](const MittagLefflerResult& a, const MittagLefflerResult& b) {
+    return std::memcmp(&a.value, &b.value, sizeof a.value) == 0 &&
+           std::memcmp(&a.error_estimate, &b.error_estimate, sizeof(double)) == 0 &&
+           a.status == b.status && a.method == b.method;
+  };
+  int recycled_fallbacks = 0;
+  for (MittagLefflerAccuracy accuracy :
+       {MittagLefflerAccuracy::kCertified, MittagLefflerAccuracy::kDoublePrecision}) {
+    for (int round = 0; round < 2; ++round) {
+      for (const Complex& z : zs) {
+        for (const Parameters& p : sets) {
+          const MittagLefflerResult cached =
+              MittagLefflerWithStatus(p.alpha, p.beta, p.gamma, z, accuracy);
+          const MittagLefflerResult fresh =
+              MittagLefflerEvaluator(p.alpha, p.beta, p.gamma, accuracy).Evaluate(z);
+          EXPECT_TRUE(same(cached, fresh))
+              << "alpha=" << p.alpha << " beta=" << p.beta << " gamma=" << p.gamma << " z=" << z
+              << " " << ToString(accuracy) << ": " << cached.value << " vs " << fresh.value;
+          recycled_fallbacks += cached.method == MittagLefflerMethod::kLaplaceExtended;
+        }
+      }
+    }
+  }
+  EXPECT_GE(recycled_fallbacks, 1);  // the certified fallback was among the recycled calls
+}
+
 TEST(MittagLeffler, PrabhakarSeriesIsRightBeyondItsFirstBlockOfCoefficients) {
   // d/dz E_{a,b}(z) = E^2_{a,a+b}(z) = (E_{a,b-1}(z) - (b-1) E_{a,b}(z)) / (a z): the left
   // side is a gamma = 2 series, the right one gamma = 1 series. Small alpha and |z| near 1
