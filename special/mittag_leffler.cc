@@ -363,6 +363,33 @@ ComplexExtended ExtendedPole(Complex z, double alpha, int branch) {
   return {radius * cosl(angle), radius * sinl(angle)};
 }
 
+// e^w in x87 extended precision for the extended contour's nodes, where std::exp's
+// cexpl and its argument reduction (glibc's sincosl reduces every |Im w| > pi/4 with the
+// multiword __kernel_rem_pio2) were a fifth of a certified real evaluation with new
+// parameters. Here Im w is reduced modulo pi/2 with pi/2 in two parts (40 + 64 bits, the
+// product with the quadrant number exact for |Im w| <= 1e5, the reduced argument within
+// an ulp), so sincosl runs its kernels only; the quadrant rotates the result. Other
+// arguments go to std::exp.
+ComplexExtended ExpExtended(ComplexExtended w) {
+  constexpr long double kTwoOverPi = 0.63661977236758134307553505349L;
+  constexpr long double kPiOver2Hi = 0x1.921fb54442p+0L;  // 40 significant bits
+  constexpr long double kPiOver2Lo = 7.443547480486623123588639735846996875529e-13L;
+  const long double x = w.imag();
+  if (!(std::fabs(x) <= 1e5L) || !(w.real() <= 11000.0L)) return std::exp(w);
+  const long double n = nearbyintl(x * kTwoOverPi);
+  const long double r = (x - n * kPiOver2Hi) - n * kPiOver2Lo;
+  long double sin_r, cos_r;
+  sincosl(r, &sin_r, &cos_r);
+  const long double e = expl(w.real());
+  const int quadrant = static_cast<int>(static_cast<long long>(n) & 3);
+  switch (quadrant) {
+    case 0: return {e * cos_r, e * sin_r};
+    case 1: return {-e * sin_r, e * cos_r};
+    case 2: return {-e * cos_r, -e * sin_r};
+    default: return {e * sin_r, -e * cos_r};
+  }
+}
+
 // Extended precision carries log2(2^-63 / eps) = 11 more bits.
 constexpr double kExtendedEpsilonRatio = 1.0 / 2048.0;
 // Relative residue rounding above which the poles are located in extended precision.
@@ -1252,19 +1279,20 @@ struct MittagLefflerEvaluator::Impl {
         } else {
           const ComplexX log_s(log_mu + log1pl(u * u), 2.0L * atanl(u));
           const ComplexX s(mu * (1.0L - u * u), 2.0L * mu * u);
-          current[k] = {std::exp(s + power * log_s), std::exp(static_cast<Real>(alpha) * log_s)};
+          current[k] = {ExpExtended(s + power * log_s),
+                        ExpExtended(static_cast<Real>(alpha) * log_s)};
         }
         const ComplexX jacobian = (h / static_cast<Real>(kPi)) * mu * ComplexX(1.0L, u);
         const ComplexX weight = jacobian * current[k].weight_exp;
         const ComplexX s_pow = current[k].s_pow;
         for (int sign : {1, -1}) {
           if (k == 0 && sign < 0) break;
-          const ComplexX denominator = (sign > 0 ? s_pow : std::conj(s_pow)) - zx;
+          const ComplexX d = (sign > 0 ? s_pow : std::conj(s_pow)) - zx;
           ComplexX term = sign > 0 ? weight : std::conj(weight);
-          for (int i = 0; i < m; ++i) term /= denominator;
+          for (int i = 0; i < m; ++i) term /= d;
           out.sum += term;
           if ((k & 1) == 0) even_sum += term;
-          const Real abs_term = std::abs(term);
+          const Real abs_term = std::sqrt(std::norm(term));
           out.l1 += abs_term;
           if (k == n) out.end_terms += abs_term;
           if (k == n - 1) out.next_to_end_terms += abs_term;
