@@ -376,8 +376,18 @@ ComplexExtended ExpExtended(ComplexExtended w) {
   constexpr long double kPiOver2Lo = 7.443547480486623123588639735846996875529e-13L;
   const long double x = w.imag();
   if (!(std::fabs(x) <= 1e5L) || !(w.real() <= 11000.0L)) return std::exp(w);
-  const long double n = nearbyintl(x * kTwoOverPi);
+  // Rounded to an integer by adding and subtracting 1.5 * 2^(digits - 1) (nearbyintl saves
+  // and restores the floating-point environment, a third of this function's cost).
+  constexpr long double kRoundShift = [] {
+    long double shift = 1.5L;
+    for (int i = 1; i < std::numeric_limits<long double>::digits; ++i) shift *= 2.0L;
+    return shift;
+  }();
+  const long double n = (x * kTwoOverPi + kRoundShift) - kRoundShift;
   const long double r = (x - n * kPiOver2Hi) - n * kPiOver2Lo;
+  // Where long double arithmetic is not what its type says (valgrind runs x87 code in
+  // double precision), the reduction is checked rather than trusted.
+  if (!(std::fabs(r) <= 0.7854L)) return std::exp(w);
   long double sin_r, cos_r;
   sincosl(r, &sin_r, &cos_r);
   const long double e = expl(w.real());
