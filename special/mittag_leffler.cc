@@ -642,7 +642,10 @@ struct MittagLefflerEvaluator::Impl {
   // table->log_rising to index k = table->values.size().
   void AdvanceLogRising(CoefficientTable* table) const {
     const std::size_t k = table->values.size();
-    if (k > 0) table->log_rising += std::log((gamma + k - 1.0) / static_cast<double>(k));
+    // gamma = 1: (1)_k / k! = 1, log 1 = 0 exactly, without a log per coefficient.
+    if (k > 0 && gamma != 1.0) {
+      table->log_rising += std::log((gamma + k - 1.0) / static_cast<double>(k));
+    }
   }
 
   // Appends the next series coefficient; false when the table is complete.
@@ -778,7 +781,9 @@ struct MittagLefflerEvaluator::Impl {
     const double theta = std::arg(z);
     const double next = static_cast<double>(terms_used);
     double log_rising = 0.0;  // log (gamma)_{K} / K!
-    for (double j = 0; j < next; ++j) log_rising += std::log((gamma + j) / (j + 1.0));
+    for (double j = 0; j < next && gamma != 1.0; ++j) {
+      log_rising += std::log((gamma + j) / (j + 1.0));
+    }
     const double x = beta - alpha * (gamma + next);
     const double log_next_term =
         log_rising + std::lgamma(1.0 - x) - std::log(kPi) + next * std::log(aw);
