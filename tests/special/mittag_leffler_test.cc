@@ -515,7 +515,8 @@ TEST(MittagLefflerStatus, InvalidArgumentsGiveNaNAndSayWhy) {
 
 // ---- Evaluator ----------------------------------------------------------------------
 
-// Real z with gamma = 1 sums the contour through a vectorised first pass over the nodes;
+// Real z with gamma = 1 sums the contour in one vectorised pass over the even and the odd
+// nodes (special/mittag_leffler.cc, FirstPowerParitySums);
 // the same z a hair off the axis (Im z = 1e-200, far below any digit of E) goes through
 // the general complex loop over all 2n+1 nodes. Both must give E to within their
 // estimates, on the time grids that use the contour (E_alpha(-t^alpha), alpha > 1, where
