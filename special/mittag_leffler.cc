@@ -1030,6 +1030,11 @@ struct MittagLefflerEvaluator::Impl {
       contour->s_pow[n - k] = std::conj(contour->s_pow[k + n]);
       contour->weight[n - k] = std::conj(contour->weight[k + n]);
     }
+    if (count > 4096) {  // a rare huge contour does not keep its scratch for the thread
+      std::vector<double>().swap(exponent_re);
+      std::vector<double>().swap(exponent_im);
+      std::vector<Complex>().swap(exponential);
+    }
   }
 
   const Contour& GetContour(const Region& region, Contour* scratch) {
