@@ -127,10 +127,21 @@ struct ScaledComplex {
   double log_scale = 0.0;
 };
 
+// |c| as sqrt(norm c) wherever the squares neither overflow nor underflow (within an ulp
+// of std::abs, whose hypot costs ~50 instructions and ran ~12 times per value of a time
+// grid), otherwise std::abs. For error estimates, stopping tests and decisions between
+// methods; the pole locations, which set values, keep std::abs.
+inline double Modulus(Complex c) {
+  const double n = std::norm(c);
+  return n >= std::numeric_limits<double>::min() && n <= std::numeric_limits<double>::max()
+             ? std::sqrt(n)
+             : std::abs(c);
+}
+
 // |mantissa| e^{log_scale} without overflowing in e^{log_scale} alone when the product is
 // representable (values near DBL_MAX keep a finite error estimate).
 double Magnitude(const ScaledComplex& x) {
-  const double m = std::abs(x.mantissa);
+  const double m = Modulus(x.mantissa);
   return m == 0.0 ? 0.0 : std::exp(std::log(m) + x.log_scale);
 }
 
@@ -352,6 +363,43 @@ ComplexExtended ExtendedPole(Complex z, double alpha, int branch) {
   return {radius * cosl(angle), radius * sinl(angle)};
 }
 
+// e^w in x87 extended precision for the extended contour's nodes, where std::exp's
+// cexpl and its argument reduction (glibc's sincosl reduces every |Im w| > pi/4 with the
+// multiword __kernel_rem_pio2) were a fifth of a certified real evaluation with new
+// parameters. Here Im w is reduced modulo pi/2 with pi/2 in two parts (40 + 64 bits, the
+// product with the quadrant number exact for |Im w| <= 1e5, the reduced argument within
+// an ulp), so sincosl runs its kernels only; the quadrant rotates the result. Other
+// arguments go to std::exp.
+ComplexExtended ExpExtended(ComplexExtended w) {
+  constexpr long double kTwoOverPi = 0.63661977236758134307553505349L;
+  constexpr long double kPiOver2Hi = 0x1.921fb54442p+0L;  // 40 significant bits
+  constexpr long double kPiOver2Lo = 7.443547480486623123588639735846996875529e-13L;
+  const long double x = w.imag();
+  if (!(std::fabs(x) <= 1e5L) || !(w.real() <= 11000.0L)) return std::exp(w);
+  // Rounded to an integer by adding and subtracting 1.5 * 2^(digits - 1) (nearbyintl saves
+  // and restores the floating-point environment, a third of this function's cost).
+  constexpr long double kRoundShift = [] {
+    long double shift = 1.5L;
+    for (int i = 1; i < std::numeric_limits<long double>::digits; ++i) shift *= 2.0L;
+    return shift;
+  }();
+  const long double n = (x * kTwoOverPi + kRoundShift) - kRoundShift;
+  const long double r = (x - n * kPiOver2Hi) - n * kPiOver2Lo;
+  // Where long double arithmetic is not what its type says (valgrind runs x87 code in
+  // double precision), the reduction is checked rather than trusted.
+  if (!(std::fabs(r) <= 0.7854L)) return std::exp(w);
+  long double sin_r, cos_r;
+  sincosl(r, &sin_r, &cos_r);
+  const long double e = expl(w.real());
+  const int quadrant = static_cast<int>(static_cast<long long>(n) & 3);
+  switch (quadrant) {
+    case 0: return {e * cos_r, e * sin_r};
+    case 1: return {-e * sin_r, e * cos_r};
+    case 2: return {-e * cos_r, -e * sin_r};
+    default: return {e * sin_r, -e * cos_r};
+  }
+}
+
 // Extended precision carries log2(2^-63 / eps) = 11 more bits.
 constexpr double kExtendedEpsilonRatio = 1.0 / 2048.0;
 // Relative residue rounding above which the poles are located in extended precision.
@@ -447,7 +495,6 @@ struct MittagLefflerEvaluator::Impl {
   std::unordered_map<std::uint64_t, ContourParameters> parameter_cache;
   std::vector<Pole> poles;  // scratch
   std::vector<ScaledComplex> parts_scratch;  // of CombineWithResidues
-  std::vector<double> term_re_scratch, term_norm_scratch;  // of FirstPowerTerms
 
   Impl(double a, double b, double g) : alpha(a), beta(b), gamma(g) {
     integer_gamma = IsInteger(gamma) && gamma >= 1.0 && gamma <= 64.0;
@@ -456,6 +503,26 @@ struct MittagLefflerEvaluator::Impl {
     const double n = alpha * gamma - beta;
     rational = integer_gamma && (alpha == 1.0 || alpha == 2.0) && IsInteger(n) && n >= 0.0;
     if (integer_gamma) BuildResiduePolynomial();
+  }
+
+  // The state of a new Impl(a, b, g) in this one, keeping the storage of its tables,
+  // caches and scratch vectors: the free functions' cache recycles its least recently used
+  // evaluator this way when parameters change on every call, which saves ~20 allocations
+  // per call (a tenth of such a call). Everything that depends on the parameters is
+  // rebuilt or cleared, so a recycled evaluator gives what a fresh one gives, bit for bit.
+  void Reset(double a, double b, double g) {
+    Impl fresh(a, b, g);
+    auto recycle = [](auto& from, auto& to) {
+      from.clear();
+      to.swap(from);
+    };
+    recycle(series.values, fresh.series.values);
+    recycle(asymptotic.values, fresh.asymptotic.values);
+    recycle(contours, fresh.contours);
+    recycle(parameter_cache, fresh.parameter_cache);
+    recycle(poles, fresh.poles);
+    recycle(parts_scratch, fresh.parts_scratch);
+    *this = std::move(fresh);
   }
 
   // E^m_{alpha,beta} = (1/(m-1)!) d^{m-1}/dz^{m-1} E_{alpha,beta'} with
@@ -528,7 +595,7 @@ struct MittagLefflerEvaluator::Impl {
     const double log_term = std::abs(std::log(std::abs(z))) / alpha + 2.0;
     for (std::size_t i = first; i < poles.size(); ++i) {
       const Pole& pole = poles[i];
-      const double abs_s = std::abs(pole.s);
+      const double abs_s = Modulus(pole.s);
       ScaledComplex r;
       double relative;
       if (extended) {
@@ -560,7 +627,7 @@ struct MittagLefflerEvaluator::Impl {
     double rounding = AddResidues(z, first_pole, false, &parts);
     MittagLefflerResult result = Combine(parts, method, 0.0);
     if (result.status == MittagLefflerStatus::kOverflow) return result;
-    if (rounding > std::max(kExtendedResidueTrigger * std::abs(result.value), other_error)) {
+    if (rounding > std::max(kExtendedResidueTrigger * Modulus(result.value), other_error)) {
       parts.resize(fixed);
       rounding = AddResidues(z, first_pole, true, &parts);
       result = Combine(parts, method, 0.0);
@@ -575,7 +642,10 @@ struct MittagLefflerEvaluator::Impl {
   // table->log_rising to index k = table->values.size().
   void AdvanceLogRising(CoefficientTable* table) const {
     const std::size_t k = table->values.size();
-    if (k > 0) table->log_rising += std::log((gamma + k - 1.0) / static_cast<double>(k));
+    // gamma = 1: (1)_k / k! = 1, log 1 = 0 exactly, without a log per coefficient.
+    if (k > 0 && gamma != 1.0) {
+      table->log_rising += std::log((gamma + k - 1.0) / static_cast<double>(k));
+    }
   }
 
   // Appends the next series coefficient; false when the table is complete.
@@ -594,6 +664,7 @@ struct MittagLefflerEvaluator::Impl {
       const double lg = lgamma_r(x, &sign);
       c = sign * std::exp(series.log_rising - lg);
     }
+    if (series.values.empty()) series.values.reserve(32);  // one allocation, not six
     series.values.push_back(c);
     // Past x = 2 a zero coefficient means all further terms underflow.
     series.complete = (c == 0.0 && x > 2.0) ||
@@ -603,7 +674,7 @@ struct MittagLefflerEvaluator::Impl {
 
   // Sums the series; returns false if it does not converge or cancels too much.
   bool Series(Complex z, Complex* value, double* error) {
-    const double az = std::abs(z);
+    const double az = Modulus(z);
     Complex sum = 0.0, power = 1.0;
     double abs_sum = 0.0;
     int small_in_a_row = 0;
@@ -618,7 +689,7 @@ struct MittagLefflerEvaluator::Impl {
       // real axis |sum| is |Re sum| without the hypot (hypot(x, 0) = |x| exactly, C11
       // F.10.4.3): 41 % of the instructions of an exact solution on a grid (issue 21).
       const double x = alpha * k + beta;
-      const double abs_sum_now = sum.imag() == 0.0 ? std::abs(sum.real()) : std::abs(sum);
+      const double abs_sum_now = sum.imag() == 0.0 ? std::abs(sum.real()) : Modulus(sum);
       if (abs_term <= 0.25 * kEps * abs_sum_now && x > 1.0 && k > gamma) {
         if (++small_in_a_row >= 2) break;
       } else {
@@ -642,6 +713,7 @@ struct MittagLefflerEvaluator::Impl {
     if (asymptotic.complete) return false;
     AdvanceLogRising(&asymptotic);
     const double x = beta - alpha * (gamma + asymptotic.values.size());
+    if (asymptotic.values.empty()) asymptotic.values.reserve(32);
     asymptotic.values.push_back(std::exp(asymptotic.log_rising) * ReciprocalGamma(x));
     asymptotic.complete =
         asymptotic.values.size() >= static_cast<std::size_t>(kMaxAsymptoticTerms);
@@ -657,7 +729,7 @@ struct MittagLefflerEvaluator::Impl {
   // fall below eps before they start to grow.
   bool AsymptoticAlgebraic(Complex z, Complex* value, double* error) {
     const Complex w = 1.0 / z;
-    const double aw = std::abs(w);
+    const double aw = Modulus(w);
     Complex sum = 0.0, power = 1.0;
     double abs_sum = 0.0, previous = kInf;
     bool converged = false;
@@ -666,12 +738,12 @@ struct MittagLefflerEvaluator::Impl {
     for (std::size_t k = 0;; ++k) {
       if (k == asymptotic.values.size() && !NextAsymptoticCoefficient()) break;
       const Complex term = asymptotic.values[k] * power;
-      const double abs_term = std::abs(term);
+      const double abs_term = Modulus(term);
       sum += term;
       abs_sum += abs_term;
       // Converged after two negligible terms in a row: 1/Gamma(beta - alpha(gamma + k))
       // vanishes for isolated k (beta = alpha makes the first term zero).
-      if (k >= 1 && abs_term < previous && abs_term <= 0.25 * kEps * std::abs(sum)) {
+      if (k >= 1 && abs_term < previous && abs_term <= 0.25 * kEps * Modulus(sum)) {
         if (++negligible >= 2) {
           converged = true;
           terms_used = k + 1;
@@ -712,11 +784,13 @@ struct MittagLefflerEvaluator::Impl {
     const double theta = std::arg(z);
     const double next = static_cast<double>(terms_used);
     double log_rising = 0.0;  // log (gamma)_{K} / K!
-    for (double j = 0; j < next; ++j) log_rising += std::log((gamma + j) / (j + 1.0));
+    for (double j = 0; j < next && gamma != 1.0; ++j) {
+      log_rising += std::log((gamma + j) / (j + 1.0));
+    }
     const double x = beta - alpha * (gamma + next);
     const double log_next_term =
         log_rising + std::lgamma(1.0 - x) - std::log(kPi) + next * std::log(aw);
-    const double radius = std::pow(std::abs(z), 1.0 / alpha);
+    const double radius = std::pow(Modulus(z), 1.0 / alpha);
     const int k_min = static_cast<int>(std::floor(-alpha / 2.0 - theta / (2.0 * kPi)));
     const int k_max = static_cast<int>(std::ceil(alpha / 2.0 - theta / (2.0 * kPi)));
     double remainder = kInf;
@@ -742,10 +816,10 @@ struct MittagLefflerEvaluator::Impl {
       if (!bounded) continue;
       const double log_bound = log_next_term - std::max(1.0, gamma) * std::log(c) +
                                (x - 1.0) * std::log(std::cos(psi));
-      remainder = std::min(remainder, std::abs(prefactor) * std::exp(log_bound) + swept);
+      remainder = std::min(remainder, Modulus(prefactor) * std::exp(log_bound) + swept);
       if (psi == 0.0 && c >= 0.25) break;  // turning the rays cannot gain much more
     }
-    *error = remainder + 4.0 * kEps * std::abs(prefactor) * abs_sum;
+    *error = remainder + 4.0 * kEps * Modulus(prefactor) * abs_sum;
     return true;
   }
 
@@ -913,7 +987,7 @@ struct MittagLefflerEvaluator::Impl {
   }
 
   void BuildContour(const ContourParameters& parameters, double log_tolerance,
-                    Contour* contour) const {
+                    Contour* contour) {
     contour->parameters = parameters;
     contour->log_tolerance = log_tolerance;
     const double mu = parameters.mu, h = parameters.h;
@@ -926,17 +1000,43 @@ struct MittagLefflerEvaluator::Impl {
     const double s_exponent = integer_gamma ? alpha : -alpha;
     const std::vector<Complex>& shape = ParabolaLogShape(h, n);
     // The parabola is symmetric about the real axis and the parameters are real, so the
-    // node at -u is the conjugate of the node at u: half the complex exponentials.
+    // node at -u is the conjugate of the node at u: half the complex exponentials. The
+    // exponents of s^alpha (nodes 0..n) and of e^s s^power (n+1..2n+1) first, then their
+    // exponentials in one vectorised pass.
+    // Per thread, not per evaluator: an evaluator for one value would allocate them anew.
+    thread_local std::vector<double> exponent_re, exponent_im;
+    thread_local std::vector<Complex> exponential;
+    const int count = n + 1;
+    exponent_re.resize(2 * count);
+    exponent_im.resize(2 * count);
+    exponential.resize(2 * count);
+    double* re = exponent_re.data();
+    double* im = exponent_im.data();
     for (int k = 0; k <= n; ++k) {
       const double u = h * k;
       const Complex log_s = log_mu + shape[k];
       const Complex s(mu * (1.0 - u * u), 2.0 * mu * u);
+      const Complex pow_exponent = s_exponent * log_s;
+      const Complex weight_exponent = s - contour->shift + power * log_s;
+      re[k] = pow_exponent.real();
+      im[k] = pow_exponent.imag();
+      re[count + k] = weight_exponent.real();
+      im[count + k] = weight_exponent.imag();
+    }
+    const Complex* exponentials = exponential.data();
+    internal::ExpComplexMany(re, im, exponential.data(), 2 * count);
+    for (int k = 0; k <= n; ++k) {
+      const double u = h * k;
       const Complex jacobian = (h / kPi) * mu * Complex(1.0, u);
-      contour->s_pow[k + n] = internal::ExpComplex(s_exponent * log_s);
-      contour->weight[k + n] =
-          MultiplyFinite(jacobian, internal::ExpComplex(s - contour->shift + power * log_s));
+      contour->s_pow[k + n] = exponentials[k];
+      contour->weight[k + n] = MultiplyFinite(jacobian, exponentials[count + k]);
       contour->s_pow[n - k] = std::conj(contour->s_pow[k + n]);
       contour->weight[n - k] = std::conj(contour->weight[k + n]);
+    }
+    if (count > 4096) {  // a rare huge contour does not keep its scratch for the thread
+      std::vector<double>().swap(exponent_re);
+      std::vector<double>().swap(exponent_im);
+      std::vector<Complex>().swap(exponential);
     }
   }
 
@@ -953,27 +1053,43 @@ struct MittagLefflerEvaluator::Impl {
     return *scratch;
   }
 
-  // The trapezoidal rule on a cached contour (times exp(-shift)), with its error measures.
-  // Real part and squared modulus of w_k / (s_pow_k - z) for real z, k = 1..n, into the scratch
-  // arrays: the arithmetic of ContourSum's term() for m = 1, operation for operation.
-  void FirstPowerTerms(const Contour& contour, double zr) {
+  // Real z and gamma = 1 (the time grids): the terms w_k / (s_pow_k - z), k = 1..n, of the
+  // upper half (the lower half holds their conjugates), summed over the even and the odd k
+  // separately: two independent sums the compiler keeps in the two lanes of a vector
+  // register (one division and one square root for both), and the even one is the
+  // step-2h rule the error estimate needs anyway. Returns {sum Re t, sum |t|} per parity.
+  struct ParitySums {
+    double re[2] = {0.0, 0.0};  // [0]: even k, [1]: odd k
+    double abs[2] = {0.0, 0.0};
+  };
+  static ParitySums FirstPowerParitySums(const Contour& contour, double zr) {
     const int n = contour.parameters.n;
     const Complex* sp = contour.s_pow.data() + n;
     const Complex* w = contour.weight.data() + n;
-    term_re_scratch.resize(n + 1);
-    term_norm_scratch.resize(n + 1);
-    double* out_re = term_re_scratch.data();
-    double* out_norm = term_norm_scratch.data();
-    for (int k = 1; k <= n; ++k) {
-      const double dr = sp[k].real() - zr, di = sp[k].imag() - 0.0;
+    ParitySums sums;
+    auto add = [&](int k, int lane) {
+      const double dr = sp[k].real() - zr, di = sp[k].imag();
       const double inv = 1.0 / (dr * dr + di * di);
       const double qr = dr * inv, qi = -di * inv;
       const double wr = w[k].real(), wi = w[k].imag();
       const double tr = wr * qr - wi * qi, ti = wr * qi + wi * qr;
-      out_re[k] = tr;
-      out_norm[k] = tr * tr + ti * ti;  // the square root in the (scalar) sum loop: sqrt's
-                                        // errno path keeps this loop from vectorising
+      sums.re[lane] += tr;
+      sums.abs[lane] += std::sqrt(tr * tr + ti * ti);
+    };
+    int k = 1;
+    for (; k + 1 <= n; k += 2) {
+      add(k + 1, 0);
+      add(k, 1);
     }
+    if (k == n) add(k, 1);
+    return sums;
+  }
+
+  // |w_k / (s_pow_k - z)^m|, for the end terms of the real-z rule.
+  double AbsTerm(const Contour& contour, int k, double zr) const {
+    const int n = contour.parameters.n;
+    const Complex d = contour.s_pow[k + n] - zr;
+    return std::sqrt(std::norm(contour.weight[k + n])) / std::pow(std::sqrt(std::norm(d)), m);
   }
 
   ContourRule<double> ContourSum(const Contour& contour, Complex z) {
@@ -1005,26 +1121,23 @@ struct MittagLefflerEvaluator::Impl {
       l1 = std::abs(t0);
       // |t| as sqrt(norm): std::abs (hypot) guards against an overflow that cannot happen
       // for these terms, and cost a third of a time-grid evaluation.
-      // The time-grid case (gamma = 1): the terms first, in a loop the compiler vectorises
-      // (two nodes per division and square root), then the sums in the order of the
-      // general loop below, so the values are the same bit for bit.
-      const bool split = integer_gamma && m == 1;
-      if (split) FirstPowerTerms(contour, zr);
-      for (int k = 1; k <= n; ++k) {
-        double t_re, abs_t;
-        if (split) {
-          t_re = term_re_scratch[k];
-          abs_t = std::sqrt(term_norm_scratch[k]);
-        } else {
+      if (integer_gamma && m == 1) {
+        const ParitySums sums = FirstPowerParitySums(contour, zr);
+        re += 2.0 * (sums.re[0] + sums.re[1]);
+        even_re += 2.0 * sums.re[0];
+        l1 += 2.0 * (sums.abs[0] + sums.abs[1]);
+        out.end_terms = 2.0 * AbsTerm(contour, n, zr);
+        if (n >= 2) out.next_to_end_terms = 2.0 * AbsTerm(contour, n - 1, zr);
+      } else {
+        for (int k = 1; k <= n; ++k) {
           const Complex t = term(k);
-          t_re = t.real();
-          abs_t = std::sqrt(std::norm(t));
+          const double abs_t = std::sqrt(std::norm(t));
+          re += 2.0 * t.real();
+          if ((k & 1) == 0) even_re += 2.0 * t.real();
+          l1 += 2.0 * abs_t;
+          if (k == n) out.end_terms = 2.0 * abs_t;
+          if (k == n - 1) out.next_to_end_terms = 2.0 * abs_t;
         }
-        re += 2.0 * t_re;
-        if ((k & 1) == 0) even_re += 2.0 * t_re;
-        l1 += 2.0 * abs_t;
-        if (k == n) out.end_terms = 2.0 * abs_t;
-        if (k == n - 1) out.next_to_end_terms = 2.0 * abs_t;
       }
     } else {
       for (int k = -n; k <= n; ++k) {
@@ -1056,7 +1169,7 @@ struct MittagLefflerEvaluator::Impl {
     result.method = method;
     double top = -kInf;
     for (const ScaledComplex& p : parts) {
-      if (std::abs(p.mantissa) > 0.0) top = std::max(top, p.log_scale);
+      if (Modulus(p.mantissa) > 0.0) top = std::max(top, p.log_scale);
     }
     if (top == -kInf) {
       result.value = 0.0;
@@ -1065,7 +1178,7 @@ struct MittagLefflerEvaluator::Impl {
     }
     Complex sum = 0.0;
     for (const ScaledComplex& p : parts) sum += p.mantissa * std::exp(p.log_scale - top);
-    const double magnitude = std::abs(sum);
+    const double magnitude = Modulus(sum);
     if (magnitude > 0.0 && std::log(magnitude) + top > kLogMax) {
       result.value = DirectedInfinity(sum);
       result.status = MittagLefflerStatus::kOverflow;
@@ -1094,7 +1207,7 @@ struct MittagLefflerEvaluator::Impl {
     }
     MittagLefflerResult result = LaplaceInRegion(z, region);
     if (result.status == MittagLefflerStatus::kOverflow ||
-        result.error_estimate <= kOtherRegionsTrigger * std::abs(result.value)) {
+        result.error_estimate <= kOtherRegionsTrigger * Modulus(result.value)) {
       return result;
     }
     // The region with the fewest nodes can leave the value as a small difference of the
@@ -1141,7 +1254,7 @@ struct MittagLefflerEvaluator::Impl {
     constexpr double kLogEpsExtended = -44.3614195558365;  // log(2^-64)
     constexpr Real kEpsExtended = 1.0842021724855044340e-19L;
     if (!integer_gamma) return false;
-    const double magnitude = std::abs(double_result.value);
+    const double magnitude = Modulus(double_result.value);
     if (!(magnitude > 0.0) || !std::isfinite(double_result.error_estimate)) return false;
     // How far the double pass cancelled: its estimate is about 2 eps sum|terms|.
     const double cancellation =
@@ -1189,19 +1302,20 @@ struct MittagLefflerEvaluator::Impl {
         } else {
           const ComplexX log_s(log_mu + log1pl(u * u), 2.0L * atanl(u));
           const ComplexX s(mu * (1.0L - u * u), 2.0L * mu * u);
-          current[k] = {std::exp(s + power * log_s), std::exp(static_cast<Real>(alpha) * log_s)};
+          current[k] = {ExpExtended(s + power * log_s),
+                        ExpExtended(static_cast<Real>(alpha) * log_s)};
         }
         const ComplexX jacobian = (h / static_cast<Real>(kPi)) * mu * ComplexX(1.0L, u);
         const ComplexX weight = jacobian * current[k].weight_exp;
         const ComplexX s_pow = current[k].s_pow;
         for (int sign : {1, -1}) {
           if (k == 0 && sign < 0) break;
-          const ComplexX denominator = (sign > 0 ? s_pow : std::conj(s_pow)) - zx;
+          const ComplexX d = (sign > 0 ? s_pow : std::conj(s_pow)) - zx;
           ComplexX term = sign > 0 ? weight : std::conj(weight);
-          for (int i = 0; i < m; ++i) term /= denominator;
+          for (int i = 0; i < m; ++i) term /= d;
           out.sum += term;
           if ((k & 1) == 0) even_sum += term;
-          const Real abs_term = std::abs(term);
+          const Real abs_term = std::sqrt(std::norm(term));
           out.l1 += abs_term;
           if (k == n) out.end_terms += abs_term;
           if (k == n - 1) out.next_to_end_terms += abs_term;
@@ -1269,7 +1383,7 @@ struct MittagLefflerEvaluator::Impl {
   // points of non-integer gamma, which no contour left of them can avoid. Replaces the
   // result only if its estimate is smaller.
   static bool MultiprecisionApplies(double alpha, Complex z) {
-    return std::pow(std::abs(z), 1.0 / alpha) <= kMultiprecisionMaxScaledModulus;
+    return std::pow(Modulus(z), 1.0 / alpha) <= kMultiprecisionMaxScaledModulus;
   }
 #if FRODE_WITH_MULTIPRECISION
   void MultiprecisionFallback(Complex z, MittagLefflerResult* result) {
@@ -1379,10 +1493,10 @@ struct MittagLefflerEvaluator::Impl {
     // Near 0 the residues of the rational case cancel (they grow like |z|^{-k/alpha} for
     // the k-th derivative): the series is tried first there, as in the general case.
     bool series_done = false;
-    if (rational && std::abs(z) <= kSeriesRadius) {
+    if (rational && Modulus(z) <= kSeriesRadius) {
       Complex value;
       double error;
-      if (Series(z, &value, &error) && error <= 1e-14 * std::abs(value)) {
+      if (Series(z, &value, &error) && error <= 1e-14 * Modulus(value)) {
         result.value = value;
         result.error_estimate = error;
         result.method = MittagLefflerMethod::kSeries;
@@ -1395,12 +1509,12 @@ struct MittagLefflerEvaluator::Impl {
     } else if (rational) {
       result = ResidueSum(z);
     } else {
-      const double az = std::abs(z);
+      const double az = Modulus(z);
       bool done = false;
       if (az <= kSeriesRadius || SeriesConvergesFast(az)) {
         Complex value;
         double error;
-        if (Series(z, &value, &error) && error <= 1e-14 * std::abs(value)) {
+        if (Series(z, &value, &error) && error <= 1e-14 * Modulus(value)) {
           result.value = value;
           result.error_estimate = error;
           result.method = MittagLefflerMethod::kSeries;
@@ -1419,7 +1533,7 @@ struct MittagLefflerEvaluator::Impl {
           // E_{1.75,1.75}(-1000) = 1e-7, the expansion rounds at eps relative to the parts
           // but the contour's quadrature error is 1e-15 relative to its own integral.
           done = expansion.status == MittagLefflerStatus::kOverflow ||
-                 algebraic_error <= 1e-15 * std::abs(expansion.value);
+                 algebraic_error <= 1e-15 * Modulus(expansion.value);
           if (!done) {
             result = Laplace(z);
             if (!(result.error_estimate <= expansion.error_estimate)) result = expansion;
@@ -1435,14 +1549,14 @@ struct MittagLefflerEvaluator::Impl {
     // fallbacks below compete with it and the final check withholds it if none wins.
     if (std::isnan(result.error_estimate)) result.error_estimate = kInf;
     if (certified && result.status != MittagLefflerStatus::kOverflow &&
-        !(result.error_estimate <= kMultiprecisionTrigger * std::abs(result.value))) {
+        !(result.error_estimate <= kMultiprecisionTrigger * Modulus(result.value))) {
       // The extended contour first, while the series has no cached coefficients: it costs
       // 30-300 us, the series' first call 0.4-2.4 ms, but a cached series call 15-190 us,
       // so an evaluator that keeps falling back (a time grid through zeros of E) turns to
       // the series after its first few.
       const bool series_first = ++fallbacks > kExtendedContourFallbacks;
       if (series_first) MultiprecisionFallback(z, &result);
-      if (!(result.error_estimate <= kMultiprecisionTrigger * std::abs(result.value))) {
+      if (!(result.error_estimate <= kMultiprecisionTrigger * Modulus(result.value))) {
         MittagLefflerResult extended;
         if (LaplaceExtended(z, result, &extended) &&
             extended.error_estimate < result.error_estimate) {
@@ -1450,14 +1564,14 @@ struct MittagLefflerEvaluator::Impl {
         }
       }
       if (!series_first &&
-          !(result.error_estimate <= kMultiprecisionTrigger * std::abs(result.value))) {
+          !(result.error_estimate <= kMultiprecisionTrigger * Modulus(result.value))) {
         MultiprecisionFallback(z, &result);
       }
 #if !FRODE_WITH_MULTIPRECISION
       // Where a full build would have run the series, the certified 1e-13 is not reached:
       // say so, with the estimate, rather than return kOk.
       if (result.status == MittagLefflerStatus::kOk && MultiprecisionApplies(alpha, z) &&
-          !(result.error_estimate <= kMultiprecisionTrigger * std::abs(result.value))) {
+          !(result.error_estimate <= kMultiprecisionTrigger * Modulus(result.value))) {
         std::ostringstream msg;
         msg << "certified accuracy unavailable: frode was built without the multiprecision "
                "series (FRODE_WITH_MULTIPRECISION=OFF); estimated relative error "
@@ -1471,8 +1585,8 @@ struct MittagLefflerEvaluator::Impl {
     // the imaginary part is round-off of complex residues (e.g. polar(r, pi)).
     if (z.imag() == 0.0) result.value.imag(0.0);
     if (result.status == MittagLefflerStatus::kOk &&
-        !(result.error_estimate <= kReportedRelativeTolerance * std::abs(result.value)) &&
-        std::abs(result.value) > 1e-290) {
+        !(result.error_estimate <= kReportedRelativeTolerance * Modulus(result.value)) &&
+        Modulus(result.value) > 1e-290) {
       result.status = MittagLefflerStatus::kReducedAccuracy;
       result.message = std::string("estimated relative error ") +
                        std::to_string(result.error_estimate / std::abs(result.value)) +
@@ -1496,7 +1610,7 @@ struct MittagLefflerEvaluator::Impl {
       return result;
     }
     if (result.status == MittagLefflerStatus::kReducedAccuracy &&
-        !(result.error_estimate <= kWithheldRelativeError * std::abs(result.value))) {
+        !(result.error_estimate <= kWithheldRelativeError * Modulus(result.value))) {
       std::ostringstream msg;
       msg << "no accurate value: the estimated error " << result.error_estimate
           << " exceeds 1e-2 of the computed magnitude " << std::abs(result.value)
@@ -1509,14 +1623,34 @@ struct MittagLefflerEvaluator::Impl {
   }
 };
 
+namespace {
+bool ValidParameters(double alpha, double beta, double gamma) {
+  return alpha > 0.0 && std::isfinite(alpha) && std::isfinite(beta) && gamma > 0.0 &&
+         std::isfinite(gamma);
+}
+}  // namespace
+
 MittagLefflerEvaluator::MittagLefflerEvaluator(double alpha, double beta, double gamma,
                                                MittagLefflerAccuracy accuracy)
     : alpha_(alpha), beta_(beta), gamma_(gamma), accuracy_(accuracy) {
-  if (alpha > 0.0 && std::isfinite(alpha) && std::isfinite(beta) && gamma > 0.0 &&
-      std::isfinite(gamma)) {
+  if (ValidParameters(alpha, beta, gamma)) {
     impl_ = std::make_unique<Impl>(alpha, beta, gamma);
     impl_->certified = accuracy == MittagLefflerAccuracy::kCertified;
   }
+}
+
+void MittagLefflerEvaluator::Reset(double alpha, double beta, double gamma,
+                                   MittagLefflerAccuracy accuracy) {
+  if (!impl_ || !ValidParameters(alpha, beta, gamma)) {
+    *this = MittagLefflerEvaluator(alpha, beta, gamma, accuracy);
+    return;
+  }
+  alpha_ = alpha;
+  beta_ = beta;
+  gamma_ = gamma;
+  accuracy_ = accuracy;
+  impl_->Reset(alpha, beta, gamma);
+  impl_->certified = accuracy == MittagLefflerAccuracy::kCertified;
 }
 MittagLefflerEvaluator::~MittagLefflerEvaluator() = default;
 MittagLefflerEvaluator::MittagLefflerEvaluator(MittagLefflerEvaluator&&) noexcept = default;
@@ -1555,12 +1689,11 @@ std::size_t MittagLefflerEvaluator::NumCachedContours() const {
   return impl_ ? impl_->contours.size() : 0;
 }
 
-namespace {
-
 // A few evaluators per thread, most recently used first, so that repeated free-function
-// calls with the same parameters reuse coefficient tables and contours.
-MittagLefflerEvaluator& CachedEvaluator(double alpha, double beta, double gamma,
-                                        MittagLefflerAccuracy accuracy) {
+// calls with the same parameters reuse coefficient tables and contours. (A friend of the
+// evaluator, for Reset.)
+MittagLefflerEvaluator& CachedMittagLefflerEvaluator(double alpha, double beta, double gamma,
+                                                     MittagLefflerAccuracy accuracy) {
   constexpr std::size_t kSlots = 4;
   thread_local std::vector<MittagLefflerEvaluator> slots;
   for (std::size_t i = 0; i < slots.size(); ++i) {
@@ -1572,12 +1705,15 @@ MittagLefflerEvaluator& CachedEvaluator(double alpha, double beta, double gamma,
       return slots.front();
     }
   }
-  if (slots.size() >= kSlots) slots.pop_back();
-  slots.insert(slots.begin(), MittagLefflerEvaluator(alpha, beta, gamma, accuracy));
+  if (slots.size() >= kSlots) {
+    // The least recently used evaluator becomes the new one, its storage recycled.
+    std::rotate(slots.begin(), slots.end() - 1, slots.end());
+    slots.front().Reset(alpha, beta, gamma, accuracy);
+  } else {
+    slots.insert(slots.begin(), MittagLefflerEvaluator(alpha, beta, gamma, accuracy));
+  }
   return slots.front();
 }
-
-}  // namespace
 
 const char* ToString(MittagLefflerAccuracy accuracy) {
   switch (accuracy) {
@@ -1590,7 +1726,7 @@ const char* ToString(MittagLefflerAccuracy accuracy) {
 MittagLefflerResult MittagLefflerWithStatus(double alpha, double beta, double gamma,
                                             std::complex<double> z,
                                             MittagLefflerAccuracy accuracy) {
-  return CachedEvaluator(alpha, beta, gamma, accuracy).Evaluate(z);
+  return CachedMittagLefflerEvaluator(alpha, beta, gamma, accuracy).Evaluate(z);
 }
 
 std::complex<double> MittagLeffler(double alpha, double beta, double gamma,
