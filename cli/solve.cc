@@ -141,7 +141,7 @@ int RunSolve(const SolveArgs& a) {
     return Fail(cmd, "--grading is not used with --adaptive, which builds its own mesh", kExitUsage);
   ApplyAdaptiveFlags(a.adaptive, &options);
   const auto nonlinear = NonlinearSolverTypeFromString(a.nonlinear);
-  if (!nonlinear) return Fail(cmd, "--nonlinear: unknown solver '" + a.nonlinear + "' (known: newton, fixed-point)", kExitUsage);
+  if (!nonlinear) return Fail(cmd, "--nonlinear: unknown solver '" + a.nonlinear + "' (known: newton, fixed-point, kinsol)", kExitUsage);
   options.nonlinear.type = *nonlinear;
   const auto jacobian = JacobianTypeFromString(a.jacobian);
   if (!jacobian) return Fail(cmd, "--jacobian: unknown Jacobian '" + a.jacobian + "' (known: auto, dense, sparse, fd)", kExitUsage);
@@ -327,7 +327,7 @@ CommandAction SetupSolve(CLI::App& app) {
   sub->add_option("--grading", args->grading,
                   "Graded mesh t_n = T (n/N)^r, 1 <= r <= 100 (pi1-*, pi2-implicit, abm, l1; 1 = uniform)")
       ->check(FiniteIn(1.0, 100.0))->capture_default_str();
-  sub->add_option("--nonlinear", args->nonlinear, "Implicit steps: newton (KINSOL) or fixed-point")
+  sub->add_option("--nonlinear", args->nonlinear, "Implicit steps: newton (frode's modified Newton on KLU for sparse Jacobians, KINSOL otherwise), kinsol (KINSOL for every Jacobian) or fixed-point")
       ->capture_default_str();
   sub->add_option("--jacobian", args->jacobian, "Newton Jacobian: auto, dense, sparse (KLU), fd")
       ->capture_default_str();

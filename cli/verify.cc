@@ -392,7 +392,7 @@ int RunVerify(const VerifyArgs& a) {
   if (a.cross_check && a.kmax < 1)
     return Fail(kCmd, "--cross-check compares on h = 2^-kmax with estimates from 2^-(kmax-1); kmax must be >= 1", kExitUsage);
   const auto nonlinear = NonlinearSolverTypeFromString(a.nonlinear);
-  if (!nonlinear) return Fail(kCmd, "--nonlinear: unknown solver '" + a.nonlinear + "' (known: newton, fixed-point)", kExitUsage);
+  if (!nonlinear) return Fail(kCmd, "--nonlinear: unknown solver '" + a.nonlinear + "' (known: newton, fixed-point, kinsol)", kExitUsage);
   base.solver.nonlinear.type = *nonlinear;
   const auto jacobian = JacobianTypeFromString(a.jacobian);
   if (!jacobian) return Fail(kCmd, "--jacobian: unknown Jacobian '" + a.jacobian + "' (known: auto, dense, sparse, fd)", kExitUsage);
@@ -1113,7 +1113,7 @@ CommandAction SetupVerify(CLI::App& app) {
   sub->add_option("--rational-order", args->rational_order,
                   "--cross-check: Oustaloup N (2N+1 pairs) or Carlson iterations; 0 = from the band")
       ->capture_default_str();
-  sub->add_option("--nonlinear", args->nonlinear, "Implicit steps: newton (KINSOL) or fixed-point")
+  sub->add_option("--nonlinear", args->nonlinear, "Implicit steps: newton (frode's modified Newton on KLU for sparse Jacobians, KINSOL otherwise), kinsol (KINSOL for every Jacobian) or fixed-point")
       ->capture_default_str();
   sub->add_option("--jacobian", args->jacobian, "Newton Jacobian: auto, dense, sparse (KLU), fd")
       ->capture_default_str();

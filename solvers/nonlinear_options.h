@@ -12,8 +12,15 @@ namespace frode {
 
 // How implicit steps solve their equation.
 enum class NonlinearSolverType {
-  kNewton,      // "newton": KINSOL Newton with line search (stiff problems)
+  // "newton": Newton's method for stiff problems. A sparse Newton matrix (jacobian = sparse,
+  // or auto with a sparse Jacobian) gets frode's own modified Newton loop on KLU (CVODE's
+  // rules, no line search, KINSOL's line search as the rescue of a failed step;
+  // nonlinear/modified_newton.h); dense and fd matrices get KINSOL, as with kKinsol.
+  kNewton,
   kFixedPoint,  // "fixed-point": plain Picard iteration y <- y - F(y) (non-stiff, cheap)
+  // "kinsol": SUNDIALS KINSOL's Newton with line search for every Jacobian type
+  // (nonlinear/kinsol_newton.h), the behaviour of "newton" before frode had its own loop.
+  kKinsol,
 };
 const char* ToString(NonlinearSolverType type);
 std::optional<NonlinearSolverType> NonlinearSolverTypeFromString(std::string_view name);

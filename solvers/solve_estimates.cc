@@ -68,7 +68,7 @@ NewtonJacobianPlan PlanNewtonJacobian(const Problem& problem, const SolverOption
                                       const Scheme& scheme, double sparse_nonzeros) {
   using Kind = NewtonJacobianPlan::Kind;
   NewtonJacobianPlan plan;
-  if (!scheme.IsImplicit() || options.nonlinear.type != NonlinearSolverType::kNewton)
+  if (!scheme.IsImplicit() || options.nonlinear.type == NonlinearSolverType::kFixedPoint)
     return plan;
   const bool sparse = problem.sparse_jacobian || (problem.has_jacobian_pattern() &&
                                                   !problem.dense_jacobian);

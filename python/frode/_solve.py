@@ -209,7 +209,9 @@ def solve(f=None, alpha=None, y0=None, T=None, h=None, *, scheme=None, history=N
         adaptive: the most accepted steps (default 100000); reaching it before T is
         'step_size_too_small'.
     nonlinear : str
-        Implicit steps: 'newton' (KINSOL, default) or 'fixed-point'.
+        Implicit steps: 'newton' (default: frode's modified Newton on KLU for sparse
+        Jacobians, KINSOL otherwise), 'kinsol' (KINSOL for every Jacobian) or
+        'fixed-point'.
     newton_jacobian : str
         'auto' (default: jac if given, else sparse differences on jac_sparsity, else
         dense differences), 'dense', 'sparse', 'fd'.

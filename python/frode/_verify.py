@@ -64,7 +64,7 @@ def verify(problem=None, scheme=None, alpha=None, *, problem_file=None, paramete
         with the rational-approximation route (`rational`: 'oustaloup', 'carlson' or
         'none'; `rational_band`: (low, high) in rad/s; `rational_order`).
     nonlinear, jacobian : str
-        Implicit steps' solver ('newton', 'fixed-point') and Newton Jacobian ('auto',
+        Implicit steps' solver ('newton', 'kinsol', 'fixed-point') and Newton Jacobian ('auto',
         'dense', 'sparse', 'fd').
     adaptive : bool
         A tolerance study of adaptive solves instead of the h study (docs/adaptive.md,

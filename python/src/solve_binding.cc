@@ -194,7 +194,7 @@ SolverOptions OptionsFrom(py::dict options) {
   o.history = *history;
   const std::string nonlinear = Pop<std::string>(options, "nonlinear");
   const auto type = NonlinearSolverTypeFromString(nonlinear);
-  if (!type) throw py::value_error("nonlinear: '" + nonlinear + "' is not newton or fixed-point");
+  if (!type) throw py::value_error("nonlinear: '" + nonlinear + "' is not newton, fixed-point or kinsol");
   o.nonlinear.type = *type;
   const std::string jacobian = Pop<std::string>(options, "newton_jacobian");
   const auto jtype = JacobianTypeFromString(jacobian);

@@ -5,6 +5,7 @@
 
 #include "frode/solvers/nonlinear/fixed_point.h"
 #include "frode/solvers/nonlinear/kinsol_newton.h"
+#include "frode/solvers/nonlinear/modified_newton.h"
 
 namespace frode {
 
@@ -12,12 +13,14 @@ const char* ToString(NonlinearSolverType type) {
   switch (type) {
     case NonlinearSolverType::kNewton: return "newton";
     case NonlinearSolverType::kFixedPoint: return "fixed-point";
+    case NonlinearSolverType::kKinsol: return "kinsol";
   }
   return "unknown";
 }
 
 std::optional<NonlinearSolverType> NonlinearSolverTypeFromString(std::string_view name) {
-  for (auto t : {NonlinearSolverType::kNewton, NonlinearSolverType::kFixedPoint})
+  for (auto t : {NonlinearSolverType::kNewton, NonlinearSolverType::kFixedPoint,
+                 NonlinearSolverType::kKinsol})
     if (name == ToString(t)) return t;
   return std::nullopt;
 }
@@ -68,11 +71,13 @@ bool NonlinearSolverOptions::IsValid(std::string* error) const {
 }
 
 // Each backend validates the options and the dimension itself, so a backend created
-// directly (CreateKinsolNewtonSolver, CreateFixedPointSolver) is checked the same way.
+// directly (CreateModifiedNewtonSolver, CreateKinsolNewtonSolver, CreateFixedPointSolver) is checked the same way.
 std::unique_ptr<NonlinearSolver> CreateNonlinearSolver(const NonlinearSolverOptions& options,
                                                        int dimension, std::string* error) {
   switch (options.type) {
     case NonlinearSolverType::kNewton:
+      return CreateModifiedNewtonSolver(options, dimension, error);
+    case NonlinearSolverType::kKinsol:
       return CreateKinsolNewtonSolver(options, dimension, error);
     case NonlinearSolverType::kFixedPoint:
       return CreateFixedPointSolver(options, dimension, error);

@@ -60,7 +60,8 @@ TEST(NonlinearSolverOptionsTest, InvalidFieldsAreNamed) {
 }
 
 TEST(NonlinearSolverOptionsTest, NamesRoundTrip) {
-  for (auto type : {NonlinearSolverType::kNewton, NonlinearSolverType::kFixedPoint})
+  for (auto type : {NonlinearSolverType::kNewton, NonlinearSolverType::kFixedPoint,
+                    NonlinearSolverType::kKinsol})
     EXPECT_EQ(NonlinearSolverTypeFromString(ToString(type)), type);
   for (auto jacobian : {JacobianType::kAutomatic, JacobianType::kDense, JacobianType::kSparse,
                         JacobianType::kFiniteDifference})
@@ -70,7 +71,8 @@ TEST(NonlinearSolverOptionsTest, NamesRoundTrip) {
 }
 
 TEST(CreateNonlinearSolverTest, DispatchesToEachBackend) {
-  for (auto type : {NonlinearSolverType::kNewton, NonlinearSolverType::kFixedPoint}) {
+  for (auto type : {NonlinearSolverType::kNewton, NonlinearSolverType::kFixedPoint,
+                    NonlinearSolverType::kKinsol}) {
     NonlinearSolverOptions options;
     options.type = type;
     std::string error;
@@ -91,9 +93,9 @@ TEST(CreateNonlinearSolverTest, DispatchesToEachBackend) {
     const NonlinearSolveResult result = solver->Solve(system, y);
     ASSERT_TRUE(result.converged) << ToString(type) << ": " << result.message;
     EXPECT_NEAR(y[0] - 0.5 * std::cos(y[0]) - 1.0, 0.0, 1e-12);
-    // Which backend ran shows in the flag's prefix.
+    // Which backend ran shows in the flag's prefix (newton hands a dense Jacobian to KINSOL).
     EXPECT_EQ(result.flag_name.substr(0, 4),
-              type == NonlinearSolverType::kNewton ? "KIN_" : "FIXE");
+              type == NonlinearSolverType::kFixedPoint ? "FIXE" : "KIN_");
   }
 }
 
