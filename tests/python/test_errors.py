@@ -16,7 +16,7 @@ def decay(t, y):
     (dict(h=-1.0), "step_size"),
     (dict(scheme="rk4"), "unknown scheme 'rk4'"),
     (dict(history="fast"), "history"),
-    (dict(nonlinear="broyden"), "newton or fixed-point"),
+    (dict(nonlinear="broyden"), "newton, fixed-point or kinsol"),
     (dict(y0=[1.0, 2.0], alpha=[0.5, 0.5, 0.5]), "3 values for 2 components"),
     (dict(h=None), "give the step size h or num_steps"),
 ])
