@@ -18,7 +18,9 @@ enum class HistoryType {
   // "auto": direct below kAutoHistoryFftFromSteps steps (kAutoHistoryFftFromStepsLarge for
   // d >= kAutoHistoryLargeDimension), fft from there on, soe when the choice does not fit
   // in the memory limit or the work ceiling, and whatever the scheme and mesh accept (a
-  // graded mesh: direct, or soe). Solution::history says which one ran.
+  // graded mesh: direct, or soe). Solution::history says which one ran. Adaptive solves
+  // (whose step count is unknown before the first step): soe, unless max_steps is below
+  // kAutoHistoryAdaptiveSoeFromMaxSteps (docs/adaptive.md, "History of adaptive solves").
   kAuto,
 };
 #undef FRODE_HISTORY
@@ -30,6 +32,11 @@ enum class HistoryType {
 inline constexpr std::size_t kAutoHistoryFftFromSteps = 256;
 inline constexpr std::size_t kAutoHistoryFftFromStepsLarge = 1024;
 inline constexpr int kAutoHistoryLargeDimension = 64;
+// Adaptive solves with `auto`: soe once SolverOptions::max_steps reaches this. Measured on
+// relaxation alpha = 0.5 (docs/adaptive.md): soe overtakes direct between 150 and 250 steps
+// (l1, pi2-implicit, abm); below, direct is faster by at most ~0.5 ms (soe's exponential-sum
+// fit), above, soe wins by 4.5x at ~1,400 steps and 85x at ~21,500.
+inline constexpr std::size_t kAutoHistoryAdaptiveSoeFromMaxSteps = 256;
 
 const char* ToString(HistoryType type);
 // "direct", "fft", "soe" and "auto".

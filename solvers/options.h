@@ -68,9 +68,10 @@ struct SolverOptions {
   // Adaptive step size with error control (docs/adaptive.md): the mesh is built during the
   // solve, each step accepted when its local error estimate e satisfies
   // |e_i| <= atol_i + rtol_i |y_i| for every component, the next step chosen by a PI
-  // controller. Schemes pi1-explicit, pi1-implicit, pi2-implicit and abm; history direct,
-  // soe (O(N N_exp), its kernel tolerance tied to rtol: docs/adaptive.md) or auto (which
-  // resolves to direct). step_size, num_steps, mesh_grading and mesh must stay unset.
+  // controller. Schemes pi1-explicit, pi1-implicit, pi2-implicit, abm and l1; history
+  // direct, soe (O(N N_exp), its kernel tolerance tied to rtol: docs/adaptive.md) or auto
+  // (soe; direct when max_steps < 256). step_size, num_steps, mesh_grading and mesh must
+  // stay unset.
   bool adaptive = false;
   // Relative and absolute tolerances, > 0 (rtol >= 1e-14); per component when the vectors
   // are given (one entry per component of the problem), which then replace rtol / atol.

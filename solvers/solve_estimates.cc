@@ -131,6 +131,11 @@ HistoryType ChooseHistory(const Problem& problem, const SolverOptions& options,
     trial.history = history;
     return Fits(problem, trial, scheme, num_steps, memory_limit, plan);
   };
+  // An adaptive solve's step count is known only at its end (num_steps is the bound
+  // max_steps): soe costs O(N_exp) per step whatever N becomes, direct O(N).
+  if (options.adaptive && num_steps >= kAutoHistoryAdaptiveSoeFromMaxSteps &&
+      IsAvailable(HistoryType::kSoe) && fits(HistoryType::kSoe))
+    return HistoryType::kSoe;
   const bool uniform = options.UsesUniformMesh();
   const std::size_t crossover = problem.dimension() >= kAutoHistoryLargeDimension
                                     ? kAutoHistoryFftFromStepsLarge

@@ -50,7 +50,9 @@ double EstimateWork(const Problem& problem, const SolverOptions& options, std::s
 // What kAuto stands for with these options: direct below the crossover of history_type.h
 // (and on a graded mesh, which fft does not support), fft from there on, soe when the
 // choice's memory exceeds memory_limit (0: no limit) or its work exceeds options.max_work
-// and soe's does not. Any other history is returned unchanged.
+// and soe's does not; for an adaptive solve with num_steps (max_steps) >=
+// kAutoHistoryAdaptiveSoeFromMaxSteps, soe when it fits. Any other history is returned
+// unchanged.
 HistoryType ChooseHistory(const Problem& problem, const SolverOptions& options,
                           const Scheme& scheme, std::size_t num_steps, double memory_limit,
                           const NewtonJacobianPlan& plan);

@@ -19,7 +19,7 @@ bool AdaptiveSupported(const Problem& problem, const SolverOptions& options, con
   const std::size_t d = static_cast<std::size_t>(problem.dimension());
   if (!scheme.SupportsAdaptive())
     msg << "scheme '" << ToString(scheme.type())
-        << "' has no adaptive step; use pi2-implicit, pi1-implicit, pi1-explicit or abm";
+        << "' has no adaptive step; use pi2-implicit, pi1-implicit, pi1-explicit, abm or l1";
   else if (problem.is_multi_term())
     msg << "adaptive solves of multi-term equations are not supported; give a step size";
   else if (options.history != HistoryType::kDirect && options.history != HistoryType::kSoe)

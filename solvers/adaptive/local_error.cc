@@ -47,4 +47,37 @@ void LocalErrorEstimator::Accept(const Eigen::VectorXd& f_n) {
   ++accepted_;
 }
 
+void L1LocalErrorEstimator::Initialize(const Eigen::VectorXd& alpha, const Eigen::VectorXd& f0) {
+  alpha_ = alpha;
+  f0_ = f0;
+}
+
+void L1LocalErrorEstimator::Estimate(const Mesh& mesh, std::size_t n, const Eigen::MatrixXd& values,
+                                     const Eigen::VectorXd& y_n,
+                                     Eigen::Ref<Eigen::VectorXd> out) const {
+  const double tau = mesh.step(n);
+  const auto previous = values.col(static_cast<Eigen::Index>(n - 1));
+  if (n == 1) {
+    double last_alpha = NAN, power = 0.0, increment_factor = 0.0;
+    for (Eigen::Index i = 0; i < y_n.size(); ++i) {
+      const double a = alpha_[i];
+      if (a != last_alpha) {  // one pow and two Gammas per run of equal orders
+        last_alpha = a;
+        power = std::pow(tau, a) / std::tgamma(a + 2.0);
+        increment_factor = 1.0 - 1.0 / (std::tgamma(2.0 - a) * std::tgamma(a + 2.0));
+      }
+      out[i] = increment_factor * (y_n[i] - previous[i]) - a * power * f0_[i];
+    }
+    return;
+  }
+  const auto older = values.col(static_cast<Eigen::Index>(n - 2));
+  const double previous_tau = mesh.step(n - 1), span = tau + previous_tau;
+  for (Eigen::Index i = 0; i < y_n.size(); ++i) {
+    const double c = alpha_[i] / (2.0 - alpha_[i]);
+    const double divided = ((y_n[i] - previous[i]) / tau - (previous[i] - older[i]) / previous_tau) / span;
+    // The computed y_n = y(t_n) + e adds c e tau / span to c tau^2 y[...]: solved for e.
+    out[i] = c * tau * tau * divided / (1.0 + c * tau / span);
+  }
+}
+
 }  // namespace frode

@@ -46,6 +46,43 @@ class LocalErrorEstimator {
   std::size_t accepted_ = 0;               // steps accepted so far (n - 1 at step n)
 };
 
+// The local error estimate of the L1 scheme (schemes/l1.h) in adaptive solves
+// (docs/adaptive.md, "l1 on adaptive meshes"). L1 replaces y by its linear interpolant
+// Pi y on every interval; its truncation error at t_n is (integrating by parts, y - Pi y
+// vanishing at the nodes; Stynes, O'Riordan and Gracia, SIAM J. Numer. Anal. 55, 2017,
+// Lemma 5.2; Liao, Li and Zhang, SIAM J. Numer. Anal. 56, 2018, Sec. 3 on any mesh)
+//
+//   r_n = -(a / Gamma(1-a)) sum_j integral_{I_j} (t_n - s)^{-a-1} (y - Pi y)(s) ds.
+//
+// On the newest interval, y - Pi y ~ -(y''/2)(s - t_{n-1})(t_n - s) gives the principal
+// term r_n ~ a tau^{2-a} y'' / (2 Gamma(3-a)); the step's error in y is
+// 1/d_{n,n} = tau^a Gamma(2-a) times that:
+//
+//   e_n = c tau^2 y[t_{n-2}, t_{n-1}, t_n],   c = a / (2 - a)   (n >= 2; y'' = 2 y[...]),
+//
+// backward Euler's tau^2 y''/2 at a = 1. The divided difference is of the computed y_n =
+// y(t_n) + e_n, whose own error adds c e_n tau / (t_n - t_{n-2}) to it (a 1.5x overestimate
+// for backward Euler on equal steps), so the estimate is that expression divided by
+// 1 + c tau / (t_n - t_{n-2}). At n = 1 there is no t_{-1}: the estimate is the
+// difference to the product trapezoid step over the same interval,
+// e_1 = (y_1 - y_0) - tau^a (a f_0 + f_1) / Gamma(a+2) with f_1 = (y_1 - y_0) / (tau^a
+// Gamma(2-a)) from L1's own equation, which is L1's exact first-step error for
+// y = y0 + c t^a (the layer of Caputo solutions) and tau^2 y''/2 at a = 1.
+class L1LocalErrorEstimator {
+ public:
+  // alpha: the order of every component (0 < alpha <= 1); f0 = f(t0, y0).
+  void Initialize(const Eigen::VectorXd& alpha, const Eigen::VectorXd& f0);
+  // The estimate for the trial y_n of step n, from the accepted y_{n-1} and (n >= 2)
+  // y_{n-2} in values' columns n - 1 and n - 2.
+  void Estimate(const Mesh& mesh, std::size_t n, const Eigen::MatrixXd& values,
+                const Eigen::VectorXd& y_n, Eigen::Ref<Eigen::VectorXd> out) const;
+  // The power of the step in the estimate (n >= 2).
+  static constexpr double kOrder = 2.0;
+
+ private:
+  Eigen::VectorXd alpha_, f0_;
+};
+
 }  // namespace frode
 
 #endif  // FRODE_SOLVERS_ADAPTIVE_LOCAL_ERROR_H_

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "frode/solvers/adaptive/local_error.h"
 #include "frode/solvers/history/grouped_history.h"
 #include "frode/solvers/schemes/implicit_step.h"
 #include "frode/solvers/schemes/power_differences.h"
@@ -34,7 +35,7 @@ class L1Scheme final : public Scheme {
         return false;
       }
     }
-    return true;  // uniform and graded meshes
+    return true;  // any mesh: the weights below are closed-form
   }
 
   std::size_t EstimateBytes(const Problem& problem, std::size_t num_steps,
@@ -51,7 +52,7 @@ class L1Scheme final : public Scheme {
     // History entry m holds the increment y_{m+1} - y_m; at step n the sum runs over the
     // n - 1 increments before the newest, so W(n', m) = d_{n'+1, m+1}.
     const bool ok = history_.Initialize(
-        context.options->history, mesh, alpha, mesh.num_steps(),
+        context.options->history, mesh, alpha, mesh.reserved_steps(),
         [&](double a) {
           std::vector<HistoryKernel> kernels(1);
           const double scale = 1.0 / std::tgamma(2.0 - a);
@@ -83,10 +84,45 @@ class L1Scheme final : public Scheme {
     if (!ok) return {SolverStatus::kInvalidInput, error};
     implicit_.Initialize(context);
     mu_.resize(alpha.size());
+    if (context.options->adaptive) {
+      const Eigen::VectorXd y0 = context.values->col(0);
+      Eigen::VectorXd f0;
+      if (!context.rhs->Evaluate(mesh.t(0), y0, f0))
+        return NonFiniteRhsOutcome(mesh.t(0), y0, f0, "initial evaluation f(t0, y0)");
+      estimator_.Initialize(alpha, f0);
+    }
     return {};
   }
 
   StepOutcome Step(std::size_t n, Eigen::Ref<Eigen::VectorXd> y_n) override {
+    const StepOutcome outcome = Compute(n);
+    if (!outcome.ok()) return outcome;
+    y_n = y_;
+    AcceptStep(n);
+    return {};
+  }
+
+  // Adaptive solves: the step without storing its increment, and the principal term of
+  // L1's error on the newest interval (adaptive/local_error.h).
+  bool SupportsAdaptive() const override { return true; }
+  double ErrorEstimateOrder(double) const override { return L1LocalErrorEstimator::kOrder; }
+  StepOutcome TryStep(std::size_t n, Eigen::Ref<Eigen::VectorXd> y_n,
+                      Eigen::Ref<Eigen::VectorXd> error_estimate) override {
+    const StepOutcome outcome = Compute(n);
+    if (!outcome.ok()) return outcome;
+    y_n = y_;
+    estimator_.Estimate(*context_.mesh, n, *context_.values, y_, error_estimate);
+    return {};
+  }
+  // The history holds the increments of steps 1 .. N - 1 (the last one is never summed);
+  // a growing mesh reserves its max_steps.
+  void AcceptStep(std::size_t n) override {
+    if (n < context_.mesh->reserved_steps()) history_.Append(y_ - previous_);
+  }
+
+ private:
+  // y_ for step n at the mesh's current t_n; stores nothing.
+  StepOutcome Compute(std::size_t n) {
     const Mesh& mesh = *context_.mesh;
     const double t = mesh.t(n), tau = mesh.step(n);
     previous_ = context_.values->col(static_cast<Eigen::Index>(n - 1));
@@ -100,19 +136,14 @@ class L1Scheme final : public Scheme {
       for (int i : group.components) mu_[i] = mu;
     }
     c_ = previous_ - mu_.cwiseProduct(sum_);
-
     y_ = previous_;
-    const StepOutcome outcome = implicit_.Solve(t, mu_, c_, y_);
-    if (!outcome.ok()) return outcome;
-    y_n = y_;
-    if (n < mesh.num_steps()) history_.Append(y_ - previous_);
-    return {};
+    return implicit_.Solve(t, mu_, c_, y_);
   }
 
- private:
   SchemeContext context_;
   GroupedHistory history_;
   ImplicitStep implicit_;
+  L1LocalErrorEstimator estimator_;
   Eigen::VectorXd previous_, sum_, mu_, c_, y_;
 };
 

@@ -256,7 +256,6 @@ INSTANTIATE_TEST_SUITE_P(
         BadInput{"--adaptive --scheme pi2-implicit --rtol 1e-4,1e-5 --atol 0", "atol[0] = 0"},
         BadInput{"--adaptive --scheme pi2-implicit --rtol 1e-4,1e-5,1e-6 --atol 1e-8,1e-9",
                  "atol has 2 values for 3"},
-        BadInput{"--adaptive --scheme l1 --rtol 1e-4", "scheme 'l1' has no adaptive step"},
         BadInput{"--adaptive --scheme flmm-bdf2 --rtol 1e-4", "scheme 'flmm-bdf2' needs a uniform mesh"},
         BadInput{"--adaptive --scheme abm --history fft --rtol 1e-4", "'fft'"},
         BadInput{"--adaptive --kmax 6", "--kmax belongs to the h study"},

@@ -83,8 +83,8 @@ def test_step_size_floor_is_a_status_with_the_points_kept():
 
 
 def test_adaptive_refusals_name_the_cause():
-    with pytest.raises(ValueError, match="scheme 'l1' has no adaptive step"):
-        frode.solve(lambda t, y: -y, 0.5, 1.0, T=1.0, scheme="l1", adaptive=True)
+    with pytest.raises(ValueError, match="scheme 'flmm-bdf2' needs a uniform mesh"):
+        frode.solve(lambda t, y: -y, 0.5, 1.0, T=1.0, scheme="flmm-bdf2", adaptive=True)
     with pytest.raises(ValueError, match="step_size"):
         frode.solve(lambda t, y: -y, 0.5, 1.0, T=1.0, h=0.01, scheme="abm", adaptive=True)
     with pytest.raises(ValueError, match="rtol"):
@@ -125,8 +125,8 @@ def test_verify_tolerance_study():
     assert report["table"][2]["accepted_steps"] > report["table"][0]["accepted_steps"]
     with pytest.raises(ValueError, match=r"rtol\[1\] = 0 is outside"):
         frode.verify("relaxation", "pi2-implicit", 0.5, adaptive=True, rtol=[1e-4, 0.0])
-    with pytest.raises(ValueError, match="scheme 'l1' has no adaptive step"):
-        frode.verify("relaxation", "l1", 0.5, adaptive=True, rtol=1e-4)
+    with pytest.raises(ValueError, match="scheme 'flmm-bdf2' needs a uniform mesh"):
+        frode.verify("relaxation", "flmm-bdf2", 0.5, adaptive=True, rtol=1e-4)
     with pytest.raises(ValueError, match="kmax belongs to the h study"):
         frode.verify("relaxation", "abm", 0.5, adaptive=True, kmax=6)
 

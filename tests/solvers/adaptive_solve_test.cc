@@ -19,6 +19,7 @@ SolverOptions Adaptive(SchemeType scheme, double rtol, double atol) {
   options.adaptive = true;
   options.rtol = rtol;
   options.atol = atol;
+  options.history = HistoryType::kDirect;  // auto would be soe (adaptive_l1_test.cc)
   return options;
 }
 
@@ -156,8 +157,6 @@ TEST(AdaptiveSolve, RefusalsNameTheCause) {
   };
   SolverOptions o = Adaptive(SchemeType::kFlmmBdf2, 1e-6, 1e-6);
   EXPECT_NE(refusal(o).find("needs a uniform mesh"), std::string::npos);
-  o = Adaptive(SchemeType::kL1, 1e-6, 1e-6);
-  EXPECT_NE(refusal(o).find("'l1' has no adaptive step"), std::string::npos);
   o = Adaptive(SchemeType::kAbm, 1e-6, 1e-6);
   o.history = HistoryType::kFft;
   EXPECT_NE(refusal(o).find("needs a uniform mesh"), std::string::npos);

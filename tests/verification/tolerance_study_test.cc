@@ -155,9 +155,9 @@ TEST(ToleranceStudy, BadInputNamesTheField) {
   EXPECT_TRUE(ValidateToleranceStudyOptions(Relaxation(), options, &error));
 }
 
-// l1 and the flmm-* schemes have no adaptive step: the refusal names the scheme.
+// The flmm-* schemes have no adaptive step: the refusal names the scheme.
 TEST(ToleranceStudy, SchemeWithoutAdaptiveStepsIsRefusedByName) {
-  for (SchemeType type : {SchemeType::kL1, SchemeType::kFlmmBdf2}) {
+  for (SchemeType type : {SchemeType::kFlmmBdf2}) {
     ToleranceStudyOptions options;
     options.scheme = type;
     std::string why;
