@@ -10,7 +10,7 @@ namespace frode::cli {
 
 void AddAdaptiveFlags(CLI::App* sub, AdaptiveFlags* flags) {
   sub->add_flag("--adaptive", flags->adaptive,
-                "Error-controlled step size (pi1-explicit, pi1-implicit, pi2-implicit, abm; "
+                "Error-controlled step size (pi1-explicit, pi1-implicit, pi2-implicit, abm, l1; "
                 "history direct or soe): --h and --grading are not used");
   sub->add_option("--rtol", flags->rtol, "--adaptive: relative tolerance in [1e-14, 1)")
       ->check(FiniteIn(1e-14, 1.0, false, true))->capture_default_str();

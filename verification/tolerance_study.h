@@ -23,9 +23,9 @@
 namespace frode {
 
 struct ToleranceStudyOptions {
-  // An adaptive scheme (pi1-explicit, pi1-implicit, pi2-implicit, abm; SchemeAccepts and
-  // AdaptiveAccepted say whether it takes the problem) and its history strategy: adaptive
-  // solves run with direct (auto resolves to it).
+  // An adaptive scheme (pi1-explicit, pi1-implicit, pi2-implicit, abm, l1; SchemeAccepts and
+  // AdaptiveAccepted say whether it takes the problem) and its history strategy: direct,
+  // soe or auto (soe for adaptive solves: docs/adaptive.md).
   SchemeType scheme = SchemeType::kPi2Implicit;
   HistoryType history = HistoryType::kDirect;
   // The relative tolerances, one solve each, in the order given; each in [1e-14, 1) as

@@ -194,8 +194,8 @@ def solve(f=None, alpha=None, y0=None, T=None, h=None, *, scheme=None, history=N
         Error-controlled step size (docs/adaptive.md): the mesh is built during the solve,
         each step accepted when its local error estimate e satisfies
         |e_i| <= atol_i + rtol_i |y_i|. Schemes 'pi2-implicit', 'pi1-implicit',
-        'pi1-explicit', 'abm'; history 'direct' or 'auto'; no h, num_steps, mesh_grading or
-        mesh. Solution.stats has accepted_steps and rejected_steps; a step that would have
+        'pi1-explicit', 'abm', 'l1'; history 'direct', 'soe' or 'auto' (soe unless
+        max_steps < 256); no h, num_steps, mesh_grading or mesh. Solution.stats has accepted_steps and rejected_steps; a step that would have
         to be smaller than the floor ends the solve with status 'step_size_too_small'
         (t and h in the message, the points before kept).
     rtol, atol : float or array of d floats
