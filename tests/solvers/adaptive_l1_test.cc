@@ -24,6 +24,16 @@ SolverOptions AdaptiveL1(double tol, HistoryType history = HistoryType::kDirect)
   return options;
 }
 
+// The scheme on the given mesh, fixed: where nothing is ever rejected.
+Solution Replay(const Problem& problem, SchemeType scheme, const std::vector<double>& mesh,
+                HistoryType history = HistoryType::kDirect) {
+  SolverOptions fixed;
+  fixed.scheme = scheme;
+  fixed.history = history;
+  fixed.mesh = mesh;
+  return Solve(problem, fixed);
+}
+
 double MaxError(const CatalogProblem& problem, const Solution& s) {
   double error = 0.0;
   for (std::size_t n = 0; n < s.t.size(); ++n)
@@ -114,8 +124,10 @@ TEST(AdaptiveL1, LocalErrorEstimateIsBackwardEulersAtOrderOne) {
 }
 
 // Whole solves on relaxation, T = 10: the largest error over the accepted points follows
-// the tolerance, within a band around rtol (the per-step control lets it drift by ~2x per
-// decade: docs/adaptive.md), and falls by more than 2x per decade of rtol.
+// the tolerance, within a band around rtol, and falls by more than 2x per decade of rtol.
+// The band is wider at alpha = 0.8: the per-step control lets the error drift by ~2x per
+// decade at alpha = 0.5 and ~2.7x at 0.8, where L1 is closer to backward Euler, whose
+// per-step errors add up undamped (docs/adaptive.md, "l1 on adaptive meshes").
 TEST(AdaptiveL1, ErrorFollowsTheTolerance) {
   for (double a : {0.3, 0.5, 0.8}) {
     const CatalogProblem problem = MakeRelaxation(a, -1.0, 1.0, 0.0, 10.0);
@@ -129,7 +141,7 @@ TEST(AdaptiveL1, ErrorFollowsTheTolerance) {
       const std::string where = "alpha " + std::to_string(a) + ", tol " + std::to_string(tol);
       EXPECT_LT(error, previous / 2.0) << where;
       EXPECT_GT(error, 0.1 * tol) << where;
-      EXPECT_LT(error, (a < 0.7 ? 30.0 : 150.0) * tol) << where;
+      EXPECT_LT(error, (a < 0.7 ? 30.0 : 300.0) * tol) << where;
       previous = error;
     }
   }
@@ -172,11 +184,7 @@ TEST(AdaptiveL1, RejectedStepsLeaveTheHistoryAsIfNotTried) {
     // The same first steps (the pulse is e^{-800} there): the extra rejections are later.
     ASSERT_GE(adaptive.stats.rejected_steps, quiet.stats.rejected_steps + 3)
         << "the test needs rejections after the first step";
-    SolverOptions fixed;
-    fixed.scheme = SchemeType::kL1;
-    fixed.history = HistoryType::kDirect;
-    fixed.mesh = adaptive.t;
-    const Solution replay = Solve(make(20.0), fixed);
+    const Solution replay = Replay(make(20.0), SchemeType::kL1, adaptive.t);
     ASSERT_TRUE(replay.IsUsable()) << replay.message;
     ASSERT_EQ(replay.y.cols(), adaptive.y.cols());
     EXPECT_LE((replay.y - adaptive.y).cwiseAbs().maxCoeff(), 1e-9) << ToString(history);
@@ -191,13 +199,7 @@ double SoeAgainstDirect(const Problem& problem, double tol) {
   EXPECT_EQ(soe.history, HistoryType::kSoe);
   Solution direct = Solve(problem, AdaptiveL1(tol, HistoryType::kDirect));
   EXPECT_TRUE(direct.IsUsable()) << direct.message;
-  if (direct.t != soe.t) {
-    SolverOptions replay;
-    replay.scheme = SchemeType::kL1;
-    replay.history = HistoryType::kDirect;
-    replay.mesh = soe.t;
-    direct = Solve(problem, replay);
-  }
+  if (direct.t != soe.t) direct = Replay(problem, SchemeType::kL1, soe.t);
   if (!soe.IsUsable() || !direct.IsUsable() || direct.y.cols() != soe.y.cols()) return INFINITY;
   return (soe.y - direct.y).cwiseAbs().maxCoeff() / direct.y.cwiseAbs().maxCoeff();
 }
@@ -211,19 +213,16 @@ TEST(AdaptiveL1, SoeEqualsDirectOnTheAdaptiveMesh) {
   EXPECT_LE(SoeAgainstDirect(stiff.problem, 1e-5), 1e-10) << "stiff";
 }
 
-// Three coupled components, orders 0.4, 1 and 0.4 (two order groups, one of them the
-// ODE order, whose far weights vanish): the multi-order case of fixed meshes.
+// Three coupled components, orders 0.4, 1 and 0.7 (three order groups, one of them the
+// ODE order, whose far weights vanish), nonlinear and forced: the multi-order case of
+// fixed meshes.
 TEST(AdaptiveL1, MultiOrderSystemSoeEqualsDirect) {
-  Eigen::VectorXd alpha(3);
-  alpha << 0.4, 1.0, 0.4;
-  const Problem p = Problem::System(alpha, Eigen::Vector3d(1.0, 0.5, -0.5),
+  const Problem p = Problem::System(Eigen::Vector3d(0.4, 1.0, 0.7), Eigen::Vector3d(0.0, 1.0, 2.0),
                                     [](double t, const Eigen::VectorXd& y, Eigen::VectorXd& f) {
-                                      f.resize(3);
-                                      f[0] = -y[0] + 0.5 * y[1];
-                                      f[1] = -0.5 * y[0] - 2.0 * y[1] + std::cos(t);
-                                      f[2] = -y[2] + 0.1 * y[0] * y[1];
+                                      f = Eigen::Vector3d(y[1] - 2.0 * y[0], -y[1] * y[2],
+                                                          std::sin(2.0 * t) - y[2] + y[0]);
                                     },
-                                    0.0, 5.0);
+                                    0.0, 4.0);
   EXPECT_LE(SoeAgainstDirect(p, 1e-5), 1e-10);
 }
 
@@ -247,11 +246,7 @@ TEST(AdaptiveAutoHistory, ChoosesSoeAndAgreesWithDirect) {
     const Solution automatic = Solve(problem.problem, options);
     ASSERT_TRUE(automatic.IsUsable()) << automatic.message;
     EXPECT_EQ(automatic.history, HistoryType::kSoe) << ToString(scheme);
-    SolverOptions replay;
-    replay.scheme = scheme;
-    replay.history = HistoryType::kDirect;
-    replay.mesh = automatic.t;
-    const Solution direct = Solve(problem.problem, replay);
+    const Solution direct = Replay(problem.problem, scheme, automatic.t);
     ASSERT_TRUE(direct.IsUsable()) << direct.message;
     EXPECT_LE((automatic.y - direct.y).cwiseAbs().maxCoeff(), 1e-10 * direct.y.cwiseAbs().maxCoeff())
         << ToString(scheme);
@@ -262,8 +257,9 @@ TEST(AdaptiveAutoHistory, ChoosesSoeAndAgreesWithDirect) {
     ASSERT_TRUE(short_solve.IsUsable()) << short_solve.message;
     EXPECT_EQ(short_solve.history, HistoryType::kDirect) << ToString(scheme);
 
-    replay.history = HistoryType::kAuto;
-    EXPECT_EQ(Solve(problem.problem, replay).history, HistoryType::kDirect) << ToString(scheme);
+    EXPECT_EQ(Replay(problem.problem, scheme, automatic.t, HistoryType::kAuto).history,
+              HistoryType::kDirect)
+        << ToString(scheme);
   }
 }
 
