@@ -149,5 +149,50 @@ int Register() {
 }
 const int kRegistered = Register();
 
+// l1 on uniform (fft), graded (soe) and adaptive (soe) meshes, relaxation D^0.5 y = -y on
+// [0, 10] (docs/adaptive.md, "l1 on adaptive meshes"); r = 3 is Stynes et al.'s optimal
+// (2 - alpha)/alpha:
+//
+//   build/bench/adaptive_bench --benchmark_filter='^l1/' --benchmark_format=csv
+//
+void RunL1(benchmark::State& state, const CatalogProblem& problem, SolverOptions options) {
+  options.scheme = SchemeType::kL1;
+  Solution s;
+  for (auto _ : state) s = Solve(problem.problem, options);
+  Report(state, problem, s);
+}
+
+int RegisterL1() {
+  static const CatalogProblem problem = MakeRelaxation(0.5, -1.0, 1.0, 0.0, 10.0);
+  const std::string family = "l1/relaxation_0.5/";
+  SolverOptions fixed;
+  for (int k = 6; k <= 20; k += 2) {
+    fixed.num_steps = std::size_t{1} << k;
+    fixed.history = HistoryType::kFft;
+    benchmark::RegisterBenchmark((family + "uniform/N=2^" + std::to_string(k)).c_str(), RunL1, problem,
+                                 fixed)->Iterations(1);
+  }
+  for (double r : {2.0, 3.0})
+    for (int k = 6; k <= 18; k += 2) {
+      fixed.num_steps = std::size_t{1} << k;
+      fixed.mesh_grading = r;
+      fixed.history = HistoryType::kSoe;
+      benchmark::RegisterBenchmark((family + "graded_r=" + std::to_string(r).substr(0, 3) + "/N=2^" +
+                                    std::to_string(k)).c_str(),
+                                   RunL1, problem, fixed)->Iterations(1);
+    }
+  SolverOptions adaptive;
+  adaptive.adaptive = true;
+  adaptive.max_steps = 1000000;
+  adaptive.history = HistoryType::kSoe;
+  for (int k = 3; k <= 11; ++k) {
+    adaptive.rtol = adaptive.atol = std::pow(10.0, -k);
+    benchmark::RegisterBenchmark((family + "adaptive/tol=1e-" + std::to_string(k)).c_str(), RunL1, problem,
+                                 adaptive)->Iterations(1);
+  }
+  return 0;
+}
+const int kRegisteredL1 = RegisterL1();
+
 }  // namespace
 }  // namespace frode
