@@ -10,8 +10,8 @@ namespace frode::cli {
 
 void AddAdaptiveFlags(CLI::App* sub, AdaptiveFlags* flags) {
   sub->add_flag("--adaptive", flags->adaptive,
-                "Error-controlled step size (schemes pi1-explicit, pi1-implicit, pi2-implicit, abm; "
-                "history direct or soe, a model's auto = soe): the fixed-step options (--h, --grading) "
+                "Error-controlled step size (schemes pi1-explicit, pi1-implicit, pi2-implicit, abm, "
+                "l1; history direct, soe or auto = soe): the fixed-step options (--h, --grading) "
                 "are not used");
   sub->add_option("--rtol", flags->rtol, "--adaptive: relative tolerance in [1e-14, 1)")
       ->check(FiniteIn(1e-14, 1.0, false, true))->capture_default_str();
