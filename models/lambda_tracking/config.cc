@@ -107,7 +107,7 @@ bool LambdaTrackingConfig::IsValid(std::string* error) const {
          adaptive_steps::IsValid(s, /*continuous=*/true, "simulation", error) &&
          Check(!s.adaptive || CreateScheme(s.scheme)->SupportsAdaptive(), "simulation.scheme",
                std::string("'") + ToString(s.scheme) +
-                   "' has no adaptive step; with simulation.adaptive use abm, pi1-explicit, pi1-implicit or "
+                   "' has no adaptive step; with simulation.adaptive use abm, l1, pi1-explicit, pi1-implicit or "
                    "pi2-implicit",
                error);
 }

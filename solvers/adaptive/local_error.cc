@@ -13,8 +13,12 @@ double LocalErrorEstimator::BudgetShare(const Mesh& mesh, std::size_t n, double 
   // x^{1-beta} - (x - tau)^{1-beta} = x^{1-beta} (1 - (1 - tau/x)^{1-beta}), without
   // subtracting two close powers when tau << x.
   const double gap = -std::expm1((1.0 - beta) * std::log1p(-std::min(tau / x, 1.0)));
-  return kBudgetScale * std::tgamma(1.0 + alpha - beta) /
-         (std::tgamma(2.0 - beta) * std::pow(span, alpha - beta)) * std::pow(x, 1.0 - beta) * gap;
+  const double scale =
+      kBudgetScale * std::tgamma(1.0 + alpha - beta) / (std::tgamma(2.0 - beta) * std::pow(span, alpha - beta));
+  // Every step may spend kMinimumShare of the whole budget (scale span^{1-beta}): at a jump of
+  // f (a delayed input switching on) the defect and Phi_n both shrink like tau, and without
+  // this floor no step would pass.
+  return scale * std::max(std::pow(x, 1.0 - beta) * gap, kMinimumShare * std::pow(span, 1.0 - beta));
 }
 
 void LocalErrorEstimator::Initialize(Rule rule, const Eigen::VectorXd& alpha,

@@ -56,6 +56,11 @@ class LocalErrorEstimator {
   // [tol/10, 10 tol] there (docs/adaptive.md, "Error control"); where nothing damps, the
   // max error may reach ~kBudgetScale tol.
   static constexpr double kBudgetScale = 4.0;
+  // The smallest share of the whole budget a step gets. Where f jumps, the defect of a step
+  // across the jump is ~ tau times the jump, like Phi_n, so the estimate would not fall as
+  // the step shrinks; with this floor the step shrinks until its defect is 1e-7 of the
+  // budget. Over the default max_steps = 10^5 the floors add up to at most 1 % of it.
+  static constexpr double kMinimumShare = 1e-7;
   static double BudgetShare(const Mesh& mesh, std::size_t n, double alpha);
 
  private:

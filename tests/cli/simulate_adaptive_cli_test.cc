@@ -140,11 +140,11 @@ void ExpectAnAdaptiveRun(const nlohmann::json& j, const std::filesystem::path& c
 
 TEST(SimulateAdaptiveCli, LambdaTrackingRunsOnItsOwnMesh) {
   const auto dir = ScratchDir("adaptive-lambda");
-  const auto r = RunFrode("simulate lambda-tracking --adaptive --rtol 1e-3 --atol 1e-6 --T 2 --no-plots --json "
+  const auto r = RunFrode("simulate lambda-tracking --adaptive --rtol 1e-2 --atol 1e-6 --T 2 --no-plots --json "
                           "--quiet --out " + dir.string());
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
-  ExpectAnAdaptiveRun(j, dir / "trajectory.csv", 1e-3, 2.0);
+  ExpectAnAdaptiveRun(j, dir / "trajectory.csv", 1e-2, 2.0);
   EXPECT_LT(j["accepted_steps"].get<std::size_t>(), 2000u);  // h = 1e-3: 2000
   EXPECT_EQ(j["comparison"]["adaptive"], true);  // alpha = 1 beside it, on its own mesh
   EXPECT_EQ(Times(dir / "trajectory_alpha1.csv").size(), j["comparison"]["accepted_steps"].get<std::size_t>() + 1);

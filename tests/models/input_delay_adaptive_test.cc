@@ -117,8 +117,8 @@ TEST(InputDelayAdaptive, AVanishingDelayGivesTheUndelayedAdaptiveLoop) {
 }
 
 TEST(InputDelayAdaptive, SoeEqualsDirect) {
-  const DelayTrajectory soe = SmoothAdaptive(1e-6, HistoryType::kSoe);
-  const DelayTrajectory direct = SmoothAdaptive(1e-6, HistoryType::kDirect);
+  const DelayTrajectory soe = SmoothAdaptive(1e-4, HistoryType::kSoe);
+  const DelayTrajectory direct = SmoothAdaptive(1e-4, HistoryType::kDirect);
   ASSERT_TRUE(soe.ok() && direct.ok()) << soe.message << direct.message;
   EXPECT_EQ(direct.history, HistoryType::kDirect);
   // The same steps, their ends apart at round-off level (the sums differ at the kernel

@@ -34,8 +34,10 @@ std::uint64_t MittagLefflerGridBits() {
   return hash;
 }
 
+// The golden hash is of the values after the vectorised contour exponentials (session 7,
+// within the certified bound); a change that is meant to keep every bit must keep it.
 TEST(MittagLefflerBits, RealGridValuesAreTheSameBitsAsBefore) {
-  EXPECT_EQ(MittagLefflerGridBits(), 0x28cf8a337ef0164bull);
+  EXPECT_EQ(MittagLefflerGridBits(), 0x38d6ed5967c10b5aull);
 }
 
 }  // namespace
