@@ -165,7 +165,7 @@ int main(int argc, char** argv) {
     for (double h : {1e-2, 5e-3, 2e-3, 1e-3, 5e-4, 2e-4, 1e-4}) report("uniform", h, Run(a.T, h, false, 1e-6, 1e-9));
   for (const bool fixed_atol : {false, true}) {
     if (fixed_atol && !(a.atol > 0.0)) break;
-    for (double rtol : {1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8})
+    for (double rtol : {1e-1, 1e-2, 1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8})
       if (rtol >= a.tightest_rtol)
         report(fixed_atol ? "adaptive-atol" : "adaptive", rtol,
                Run(a.T, 1e-3, true, rtol, fixed_atol ? a.atol : a.atol_factor * rtol, a.history));
