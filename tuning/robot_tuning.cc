@@ -46,6 +46,9 @@ std::optional<RobotTuningProblem> RobotTuningProblem::Create(const robot::RobotC
   robot::RobotConfig run = config;
   run.controller.law = options.law;
   run.simulation.T = options.T;
+  // The residuals are one per sample of the uniform grid h (a config's adaptive mesh would
+  // change their number between evaluations), as T comes from the tuning options.
+  run.simulation.adaptive = false;
   if (!run.IsValid(&e) || !options.IsValid(&e)) return std::nullopt;
   RobotTuningProblem p;
   p.config_ = run;

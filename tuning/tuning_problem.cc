@@ -139,6 +139,9 @@ AutomobileConfig TuningProblem::RunConfig(const Gains& gains, std::size_t scenar
   run.controller.alpha = gains.alpha;
   // The fast history whenever this build has it (docs/tuning.md: the speed goal).
   if (!run.simulation.history) run.simulation.history = config_.history();
+  // The residuals are one per sample of the uniform grid h (an adaptive mesh would change
+  // their number between evaluations and leave samples unfilled).
+  run.simulation.adaptive = false;
   return run;
 }
 

@@ -28,7 +28,7 @@ double MaxError(const RobotTrajectory& run, const RobotTrajectory& ref) {
   return worst;
 }
 
-TEST(RobotAdaptive, AgreesWithAFineUniformRunInFarFewerSteps) {
+TEST(RobotAdaptive, AgreesWithAFineUniformRunWithinTheTolerance) {
   RobotConfig c;
   c.simulation.T = 1.0;
   c.simulation.history = HistoryType::kFft;
@@ -52,7 +52,7 @@ TEST(RobotAdaptive, AgreesWithAFineUniformRunInFarFewerSteps) {
   // h = 1e-3 takes 1000 steps. The robot has no sharp layer like the automobile's (its
   // error starts at 0.3 rad and decays at ~10/s). The controller bounds the global error
   // (docs/adaptive.md, "Error control") without counting that damping, so it now takes
-  // more steps than the uniform mesh here (not "far fewer", as the name still says):
+  // more steps than the uniform mesh here:
   // 2,310 step attempts at rtol = atol = 1e-5 (746 + 4 at atol 1e-8 with the former
   // per-step control), asserted below 3,000.
   EXPECT_LT(tr.accepted_steps + tr.rejected_steps, 3000u)

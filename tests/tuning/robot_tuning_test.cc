@@ -137,6 +137,19 @@ TEST(RobotTuning, LowersTheObjectiveAndStartsFromGainsBelowTheThresholdInsideThe
   EXPECT_EQ(r->diverged_at_tuned, 0);
 }
 
+TEST(RobotTuning, AnAdaptiveConfigIsTunedOnTheUniformGrid) {
+  // The residuals are one per uniform sample: a config's simulation.adaptive must not reach
+  // the runs, or their sample count would change between evaluations.
+  robot::RobotConfig c = ShortRobot();
+  c.simulation.adaptive = true;
+  RobotTuningOptions o;
+  o.T = 1.0;
+  std::string error;
+  const auto p = RobotTuningProblem::Create(c, o, &error);
+  ASSERT_TRUE(p) << error;
+  EXPECT_FALSE(p->ConfigAt(p->ConfigPoint()).simulation.adaptive);
+}
+
 TEST(RobotTuning, BadOptionsAreRefusedByField) {
   RobotTuningOptions o;
   o.margin_min = 0.0;

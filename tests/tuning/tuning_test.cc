@@ -165,6 +165,25 @@ TEST(TuningProblem, JacobianAgreesWithAnIndependentFiniteDifferenceEstimate) {
   }
 }
 
+TEST(TuningProblem, AnAdaptiveConfigIsTunedOnTheUniformGrid) {
+  // The residuals are one per uniform sample h: an adaptive mesh would leave samples
+  // unfilled (counted as diverged) and change their number between evaluations.
+  AutomobileConfig c = ShortConfig();
+  c.simulation.formulation = automobile::Formulation::kContinuous;  // the one with adaptive steps
+  c.simulation.adaptive = true;
+  TuningOptions options = ShortOptions();
+  options.measurement_order_follows_alpha = true;  // the continuous loop's condition
+  std::string error;
+  const auto problem = TuningProblem::Create(c, options, &error);
+  ASSERT_TRUE(problem) << error;
+  const Gains gains = problem->parametrisation().ToGains({14.0, 0.55, 0.42});
+  EXPECT_FALSE(problem->RunConfig(gains, 0).simulation.adaptive);
+  const automobile::AutomobileTrajectory tr = problem->Simulate(gains, 0);
+  ASSERT_TRUE(tr.ok()) << tr.message;
+  EXPECT_FALSE(tr.adaptive);
+  EXPECT_EQ(tr.size(), automobile::NumSteps(problem->h(), problem->T()) + 1);
+}
+
 TEST(TuningProblem, StencilsStayInsideTheBoxAtItsEdges) {
   std::string error;
   const auto made = TuningProblem::Create(ShortConfig(), ShortOptions(), &error);
