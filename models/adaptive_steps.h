@@ -62,23 +62,23 @@ bool IsValid(const Simulation& s, bool continuous, const std::string& path, std:
   return true;
 }
 
-// The history an adaptive run solves with: the config's soe or direct, and soe for auto
-// (decision, docs/adaptive.md "The models' continuous loops": O(N N_exp) instead of
-// O(N^2), equal to direct within ~1e-10, at most a few ms dearer on a short run).
+// The history a run asks frode::Solve for: with s.adaptive the config's soe or direct, or
+// kAuto, which the solver resolves for adaptive meshes (ChooseHistory: soe, docs/adaptive.md
+// "History of adaptive solves"), so that the choice is made in one place; without, the
+// model's own choice for its uniform mesh.
 template <typename Simulation>
-HistoryType AdaptiveHistory(const Simulation& s) {
-  return s.history ? *s.history : HistoryType::kSoe;
+HistoryType RequestedHistory(const Simulation& s, HistoryType uniform) {
+  return s.adaptive ? s.history.value_or(HistoryType::kAuto) : uniform;
 }
 
-// The history a run solves with: AdaptiveHistory with s.adaptive, else the model's own
-// choice for its uniform mesh.
-template <typename Simulation>
-HistoryType RunHistory(const Simulation& s, HistoryType uniform) {
-  return s.adaptive ? AdaptiveHistory(s) : uniform;
+// The history a run reports: what the solver ran (Solution::history), or the request when
+// the solve was refused before it chose.
+inline HistoryType RanHistory(HistoryType requested, HistoryType solved) {
+  return solved != HistoryType::kAuto ? solved : requested;
 }
 
-// With s.adaptive: the tolerances into *options, the fixed-step fields cleared and the
-// history AdaptiveHistory(s). Without: nothing changes.
+// With s.adaptive: the tolerances into *options and the fixed-step fields cleared (the
+// history is the caller's RequestedHistory). Without: nothing changes.
 template <typename Simulation>
 void Apply(const Simulation& s, SolverOptions* options) {
   if (!s.adaptive) return;
@@ -87,7 +87,6 @@ void Apply(const Simulation& s, SolverOptions* options) {
   options->atol = s.atol;
   options->step_size = 0.0;
   options->num_steps = 0;
-  options->history = AdaptiveHistory(s);
 }
 
 // A model's progress callback (step, num_steps) as the solver's: an adaptive run does not

@@ -186,7 +186,7 @@ AutomobileTrajectory SimulateContinuous(const AutomobileConfig& config, std::siz
   traj.formulation = Formulation::kContinuous;
   const bool adaptive = config.simulation.adaptive;
   traj.adaptive = adaptive;
-  traj.history = adaptive_steps::RunHistory(config.simulation, config.history());
+  traj.history = adaptive_steps::RequestedHistory(config.simulation, config.history());
   const double h = T / static_cast<double>(num_steps);
   traj.h = adaptive ? 0.0 : h;
   if (!Supported(config, traj)) return traj;
@@ -207,6 +207,7 @@ AutomobileTrajectory SimulateContinuous(const AutomobileConfig& config, std::siz
   options.progress = adaptive_steps::Progress(adaptive, T, progress);
 
   const Solution solution = Solve(problem, options);
+  traj.history = adaptive_steps::RanHistory(traj.history, solution.history);
   traj.status = solution.status;
   traj.message = solution.message;
   traj.accepted_steps = adaptive || solution.t.empty() ? solution.stats.accepted_steps : solution.t.size() - 1;

@@ -130,6 +130,7 @@ void SimulateContinuous(const InputDelayConfig& run, std::size_t num_steps, cons
     };
     solution = Solve(undelayed, options);
   }
+  tr->history = adaptive_steps::RanHistory(tr->history, solution.history);
   tr->status = solution.status;
   tr->message = solution.message;
   if (tr->adaptive) {

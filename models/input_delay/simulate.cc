@@ -149,7 +149,7 @@ DelayTrajectory SimulateDelay(const InputDelayConfig& config, Law law, double ta
     return tr;
   }
   tr.adaptive = run.simulation.adaptive;
-  tr.history = adaptive_steps::RunHistory(run.simulation, run.history());
+  tr.history = adaptive_steps::RequestedHistory(run.simulation, run.history());
   const std::size_t num_steps = automobile::NumSteps(run.simulation.h, run.simulation.T);
   tr.h = tr.adaptive ? 0.0 : run.simulation.T / static_cast<double>(num_steps);
   if (tr.formulation == Formulation::kContinuous) internal::SimulateContinuous(run, num_steps, progress, &tr);

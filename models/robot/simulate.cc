@@ -175,6 +175,7 @@ void SimulateContinuous(const Loop& loop, std::size_t num_steps, double T,
   adaptive_steps::Apply(config.simulation, &options);
   options.progress = adaptive_steps::Progress(tr.adaptive, T, progress);
   const Solution solution = Solve(problem, options);
+  tr.history = adaptive_steps::RanHistory(tr.history, solution.history);
   tr.status = solution.status;
   tr.message = solution.message;
   tr.accepted_steps = solution.stats.accepted_steps;
@@ -237,7 +238,7 @@ RobotTrajectory SimulateRobot(const RobotConfig& config, Law law, Formulation fo
     return tr;
   }
   tr.adaptive = run.simulation.adaptive;
-  tr.history = adaptive_steps::RunHistory(run.simulation, run.history());
+  tr.history = adaptive_steps::RequestedHistory(run.simulation, run.history());
   const std::size_t num_steps = NumSteps(h, T);
   tr.h = tr.adaptive ? 0.0 : T / static_cast<double>(num_steps);
   const Loop loop{run, Arm(run.arm, run.payload.mass)};
