@@ -3,6 +3,7 @@
 # A general special-function library: it depends on Eigen (and GNU MPC/MPFR) only, not on
 # the solvers, so a user who wants E_{α,β}(z) links nothing else of frode.
 add_library(frode_special
+  complex_exp.cc
   mittag_leffler.cc
   matrix_mittag_leffler.cc
 )
@@ -25,3 +26,6 @@ frode_install_headers(special PUBLIC mittag_leffler.h)
 # they are one instruction each and the contour sums vectorise. Values are unchanged (sqrt
 # is exact in IEEE arithmetic either way); nothing in special/ reads errno.
 set_source_files_properties(mittag_leffler.cc PROPERTIES COMPILE_OPTIONS -fno-math-errno)
+# ExpComplexMany's versions for wider vectors give the baseline's bits only without fused
+# multiply-adds (AVX-512 has them): complex_exp.h.
+set_source_files_properties(complex_exp.cc PROPERTIES COMPILE_OPTIONS -ffp-contract=off)

@@ -19,7 +19,12 @@
 // polynomials. Each part is within 2 ulp of |e^w| of the correctly rounded value (tested
 // against std::exp): the same size as the rounding of the exponent itself, which carries
 // eps |w| and which the contour's error estimate 2 eps sum|terms| already covers for
-// |w| of a few. Outside that range each element goes to ExpComplex.
+// |w| of a few. Outside that range each element goes to ExpComplex. It is compiled
+// (special/complex_exp.cc) for x86-64's baseline and, chosen at load time where the CPU has
+// them, for AVX2 and AVX-512, which run the same loop on 4 and 8 elements per instruction
+// instead of 2: every operation is an IEEE operation on doubles or a bit operation, with
+// no contraction into fused multiply-adds, so every version gives the same bits
+// (ExpComplexManyPortable is the reference, tested against each).
 
 #include <bit>
 #include <cmath>
@@ -87,8 +92,11 @@ inline double ExpKernel(double x) {
   p = p * r + 0.5;
   p = 1.0 + (r + r * r * p);
   // 2^n in two factors, so that n down to -2044 scales without leaving the exponent range.
+  // k1 = floor(k / 2) by a logical shift of k + 4096 (exact for k >= -4096): x86 vectors
+  // below AVX-512 have no arithmetic shift of 64-bit lanes, which kept this loop scalar.
   const std::int64_t k = RoundedBits(shifted);
-  const std::int64_t k1 = k >> 1;
+  const std::int64_t k1 =
+      static_cast<std::int64_t>((static_cast<std::uint64_t>(k) + 4096) >> 1) - 2048;
   return p * PowerOfTwo(k1) * PowerOfTwo(k - k1);
 }
 
@@ -136,13 +144,15 @@ inline bool InExpComplexManyRange(double re, double im) {
   return re >= kMinExpRe && re <= kMaxExpRe && std::abs(im) <= kMaxSinCosArgument;
 }
 
-// out[k] = e^{re[k] + i im[k]}, k < n; see the comment at the top for the accuracy.
-inline void ExpComplexMany(const double* re, const double* im, std::complex<double>* out,
-                           int n) {
+// out[k] = e^{re[k] + i im[k]}, k < n; see the comment at the top for the accuracy. The
+// loop ExpComplexMany runs, inline for the versions special/complex_exp.cc compiles.
+inline void ExpComplexManyPortable(const double* re, const double* im,
+                                   std::complex<double>* out, int n) {
   using namespace complex_exp_detail;
   double* parts = reinterpret_cast<double*>(out);
   // The kernels run on every element (they are defined for any input, if not accurate
-  // outside the range) in a loop without branches; elements outside it are redone.
+  // outside the range) in a loop without branches; elements outside it are redone. (A
+  // range flag accumulated in this loop would keep it from vectorising.)
   for (int k = 0; k < n; ++k) {
     const double e = ExpKernel(re[k]);
     double s, c;
@@ -150,10 +160,21 @@ inline void ExpComplexMany(const double* re, const double* im, std::complex<doub
     parts[2 * k] = e * c;
     parts[2 * k + 1] = e * s;
   }
+  // Whether any element is outside, in a loop without branches (the loop below has one
+  // per element and was a tenth of this function).
+  bool outside = false;
+  for (int k = 0; k < n; ++k) {
+    outside |= !((re[k] >= kMinExpRe) & (re[k] <= kMaxExpRe) &
+                 (std::abs(im[k]) <= kMaxSinCosArgument));
+  }
+  if (!outside) return;
   for (int k = 0; k < n; ++k) {
     if (!InExpComplexManyRange(re[k], im[k])) out[k] = ExpComplex({re[k], im[k]});
   }
 }
+
+// ExpComplexManyPortable in the widest vectors the CPU has (the same bits).
+void ExpComplexMany(const double* re, const double* im, std::complex<double>* out, int n);
 
 }  // namespace frode::internal
 
