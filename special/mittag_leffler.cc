@@ -287,19 +287,23 @@ ContourParameters OptimalParametersUnbounded(double phi_left, double p, double l
 
 // log(1 + i u)^2 = (log(1 + u^2), 2 atan u) at u = h k, k = 0..n: the shape of the
 // parabola s = mu (1 + i u)^2 in log form, independent of mu and of (alpha, beta, gamma).
-// Contours come in few shapes (the levels are on a grid), so one table per shape is kept
-// per thread: evaluators with new parameters, as for mixed arguments, reuse it.
+// Contours come in few shapes (the levels are on a grid), so one table per step h is kept
+// per thread: evaluators with new parameters, as for mixed arguments, reuse it. The table
+// of h serves every n (node k is the same for all), and grows when a longer one is asked
+// for; the returned table holds at least n + 1 nodes.
 const std::vector<std::complex<double>>& ParabolaLogShape(double h, int n) {
-  thread_local std::map<std::pair<double, int>, std::vector<std::complex<double>>> shapes;
-  auto it = shapes.find({h, n});
-  if (it != shapes.end()) return it->second;
-  if (shapes.size() >= 256) shapes.clear();
-  std::vector<std::complex<double>> shape(n + 1);
-  for (int k = 0; k <= n; ++k) {
-    const double u = h * k;
-    shape[k] = {std::log1p(u * u), 2.0 * std::atan(u)};
+  thread_local std::map<double, std::vector<std::complex<double>>> shapes;
+  auto it = shapes.find(h);
+  if (it == shapes.end()) {
+    if (shapes.size() >= 256) shapes.clear();
+    it = shapes.emplace(h, std::vector<std::complex<double>>()).first;
   }
-  return shapes.emplace(std::make_pair(h, n), std::move(shape)).first->second;
+  std::vector<std::complex<double>>& shape = it->second;
+  for (int k = static_cast<int>(shape.size()); k <= n; ++k) {
+    const double u = h * k;
+    shape.emplace_back(std::log1p(u * u), 2.0 * std::atan(u));
+  }
+  return shape;
 }
 
 // A trapezoidal contour sum with what its error estimate needs: the sum of |terms|, the
