@@ -1,6 +1,7 @@
 #include "frode/special/mittag_leffler.h"
 
 #include "frode/special/complex_exp.h"
+#include "frode/special/reciprocal_gamma.h"
 
 #if FRODE_WITH_MULTIPRECISION
 #include "frode/special/mittag_leffler_multiprecision.h"
@@ -63,9 +64,9 @@ bool IsInteger(double x) { return std::isfinite(x) && x == std::floor(x); }
 double ReciprocalGamma(double x) {
   if (x <= 0.0 && IsInteger(x)) return 0.0;
   if (x > -170.0 && x < 171.0) {
-    // tgamma is accurate to a few ulp in this range and avoids the cancellation of
-    // exp(-lgamma) for large |lgamma|.
-    return 1.0 / std::tgamma(x);
+    // Accurate to a few ulp in this range (as glibc's tgamma, at a third of its cost; see
+    // reciprocal_gamma.h) without the cancellation of exp(-lgamma) for large |lgamma|.
+    return internal::ReciprocalGammaFast(x);
   }
   int sign = 1;
   const double lg = lgamma_r(x, &sign);
@@ -662,7 +663,9 @@ struct MittagLefflerEvaluator::Impl {
     if (x <= 0.0 && IsInteger(x)) {
       c = 0.0;
     } else if (x < 171.0 && series.log_rising < 700.0) {
-      c = std::exp(series.log_rising) / std::tgamma(x);
+      // gamma = 1: (1)_k / k! = 1 exactly, without an exp per coefficient.
+      const double recip_gamma = internal::ReciprocalGammaFast(x);
+      c = series.log_rising == 0.0 ? recip_gamma : std::exp(series.log_rising) * recip_gamma;
     } else {
       int sign = 1;
       const double lg = lgamma_r(x, &sign);

@@ -34,10 +34,13 @@ std::uint64_t MittagLefflerGridBits() {
   return hash;
 }
 
-// The golden hash is of the values after the vectorised contour exponentials (session 7,
-// within the certified bound); a change that is meant to keep every bit must keep it.
+// The golden hash is of the values after the series and expansion coefficients' 1/Gamma
+// moved from glibc's tgamma to internal::ReciprocalGammaFast (session 8, within the
+// certified bound: 850 of the 74 555 values of this hash moved, by at most 9e-16 relative
+// and 0.44 of their own error estimates; before it, 0x38d6ed5967c10b5a, the vectorised
+// contour exponentials of session 7). A change that is meant to keep every bit must keep it.
 TEST(MittagLefflerBits, RealGridValuesAreTheSameBitsAsBefore) {
-  EXPECT_EQ(MittagLefflerGridBits(), 0x38d6ed5967c10b5aull);
+  EXPECT_EQ(MittagLefflerGridBits(), 0xd20e8bf063abc71aull);
 }
 
 }  // namespace
