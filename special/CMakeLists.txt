@@ -25,7 +25,11 @@ frode_install_headers(special PUBLIC mittag_leffler.h)
 # The evaluation loops take square roots of squared moduli (never negative): without errno
 # they are one instruction each and the contour sums vectorise. Values are unchanged (sqrt
 # is exact in IEEE arithmetic either way); nothing in special/ reads errno.
-set_source_files_properties(mittag_leffler.cc PROPERTIES COMPILE_OPTIONS -fno-math-errno)
+# -ffp-contract=off: its contour loops are compiled for AVX2 and AVX-512 as well
+# (FRODE_INTERNAL_WIDE_VECTOR_CLONES), which must not fuse multiplies and adds to give the
+# baseline's bits; the baseline has no fused multiply-add, so nothing else changes.
+set_source_files_properties(mittag_leffler.cc PROPERTIES COMPILE_OPTIONS
+                            "-fno-math-errno;-ffp-contract=off")
 # ExpComplexMany's versions for wider vectors give the baseline's bits only without fused
 # multiply-adds (AVX-512 has them): complex_exp.h.
 set_source_files_properties(complex_exp.cc PROPERTIES COMPILE_OPTIONS -ffp-contract=off)

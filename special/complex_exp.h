@@ -32,6 +32,17 @@
 #include <cstdint>
 #include <limits>
 
+// Marks a function that GCC compiles for x86-64's baseline, AVX2 and AVX-512 and picks
+// one of at load time by the CPU (target_clones: an IFUNC resolver reading CPUID). Only
+// for loops of IEEE double operations in files compiled with -ffp-contract=off, where
+// every version gives the same bits. Elsewhere (other compilers and architectures) empty.
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && defined(__GLIBC__)
+#define FRODE_INTERNAL_WIDE_VECTOR_CLONES \
+  __attribute__((target_clones("avx512f", "avx2", "default")))
+#else
+#define FRODE_INTERNAL_WIDE_VECTOR_CLONES
+#endif
+
 namespace frode::internal {
 
 inline std::complex<double> ExpComplex(std::complex<double> w) {

@@ -307,6 +307,51 @@ const std::vector<std::complex<double>>& ParabolaLogShape(double h, int n) {
   return shape;
 }
 
+// The exponents of the contour nodes k = 0..n (u = h k, log s = log mu + shape[k]): of
+// s^{s_exponent} into re/im[k] and of e^{s - shift} s^{power} into re/im[n + 1 + k].
+// Compiled for wider vectors where the CPU has them (the same bits: complex_exp.h).
+FRODE_INTERNAL_WIDE_VECTOR_CLONES
+void ContourNodeExponents(const std::complex<double>* shape, int n, double mu, double h,
+                          double s_exponent, double power, double shift, double* re,
+                          double* im) {
+  const double log_mu = std::log(mu);
+  const int count = n + 1;
+  for (int k = 0; k <= n; ++k) {
+    const double u = h * k;
+    const double log_re = log_mu + shape[k].real(), log_im = shape[k].imag();
+    const double s_re = mu * (1.0 - u * u), s_im = 2.0 * mu * u;
+    re[k] = s_exponent * log_re;
+    im[k] = s_exponent * log_im;
+    re[count + k] = (s_re - shift) + power * log_re;
+    im[count + k] = s_im + power * log_im;
+  }
+}
+
+// The nodes -n..n (index k + n) from the exponentials of ContourNodeExponents: s_pow and
+// the weight (h / pi) mu (1 + i u) e^{s - shift} s^{power}; the node at -u is the conjugate
+// of the node at u.
+FRODE_INTERNAL_WIDE_VECTOR_CLONES
+void ContourNodes(const std::complex<double>* exponentials, int n, double mu, double h,
+                  std::complex<double>* s_pow, std::complex<double>* weight) {
+  const int count = n + 1;
+  const double scale = (h / kPi) * mu;
+  auto weight_at = [&](int k) {
+    const double jr = scale * 1.0, ji = scale * (h * k);
+    const std::complex<double> e = exponentials[count + k];
+    return std::complex<double>(jr * e.real() - ji * e.imag(), jr * e.imag() + ji * e.real());
+  };
+  // u = 0 on its own: its node is stored once, as the conjugate, as it always was.
+  s_pow[n] = std::conj(exponentials[0]);
+  weight[n] = std::conj(weight_at(0));
+  for (int k = 1; k <= n; ++k) {
+    const std::complex<double> w = weight_at(k);
+    s_pow[n + k] = exponentials[k];
+    weight[n + k] = w;
+    s_pow[n - k] = std::conj(exponentials[k]);
+    weight[n - k] = std::conj(w);
+  }
+}
+
 // A trapezoidal contour sum with what its error estimate needs: the sum of |terms|, the
 // scale of its round-off (near-cancelling terms round alike, so the sum and not the
 // root-sum-square of |terms|: measured against the reference, the error stays below
@@ -1002,7 +1047,6 @@ struct MittagLefflerEvaluator::Impl {
     contour->shift = mu > 600.0 ? mu : 0.0;
     contour->s_pow.resize(2 * n + 1);
     contour->weight.resize(2 * n + 1);
-    const double log_mu = std::log(mu);
     const double power = integer_gamma ? alpha * m - beta : -beta;
     const double s_exponent = integer_gamma ? alpha : -alpha;
     const std::vector<Complex>& shape = ParabolaLogShape(h, n);
@@ -1017,29 +1061,11 @@ struct MittagLefflerEvaluator::Impl {
     exponent_re.resize(2 * count);
     exponent_im.resize(2 * count);
     exponential.resize(2 * count);
-    double* re = exponent_re.data();
-    double* im = exponent_im.data();
-    for (int k = 0; k <= n; ++k) {
-      const double u = h * k;
-      const Complex log_s = log_mu + shape[k];
-      const Complex s(mu * (1.0 - u * u), 2.0 * mu * u);
-      const Complex pow_exponent = s_exponent * log_s;
-      const Complex weight_exponent = s - contour->shift + power * log_s;
-      re[k] = pow_exponent.real();
-      im[k] = pow_exponent.imag();
-      re[count + k] = weight_exponent.real();
-      im[count + k] = weight_exponent.imag();
-    }
-    const Complex* exponentials = exponential.data();
-    internal::ExpComplexMany(re, im, exponential.data(), 2 * count);
-    for (int k = 0; k <= n; ++k) {
-      const double u = h * k;
-      const Complex jacobian = (h / kPi) * mu * Complex(1.0, u);
-      contour->s_pow[k + n] = exponentials[k];
-      contour->weight[k + n] = MultiplyFinite(jacobian, exponentials[count + k]);
-      contour->s_pow[n - k] = std::conj(contour->s_pow[k + n]);
-      contour->weight[n - k] = std::conj(contour->weight[k + n]);
-    }
+    ContourNodeExponents(shape.data(), n, mu, h, s_exponent, power, contour->shift,
+                         exponent_re.data(), exponent_im.data());
+    internal::ExpComplexMany(exponent_re.data(), exponent_im.data(), exponential.data(),
+                             2 * count);
+    ContourNodes(exponential.data(), n, mu, h, contour->s_pow.data(), contour->weight.data());
     if (count > 4096) {  // a rare huge contour does not keep its scratch for the thread
       std::vector<double>().swap(exponent_re);
       std::vector<double>().swap(exponent_im);
