@@ -112,6 +112,29 @@ TEST(ExpComplexMany, NearMultiplesOfHalfPiAndAtTheEdgesOfTheRange) {
   EXPECT_LE(WorstError(re, im), 2.0);
 }
 
+TEST(ExpComplexMany, TheVersionForThisCpuGivesThePortableLoopsBits) {
+  // ExpComplexMany runs a version compiled for the widest vectors the CPU has (AVX-512,
+  // AVX2 or the baseline); it must give ExpComplexManyPortable's bits, which it would not
+  // if a version fused multiplies and adds. Lengths 1..67 exercise every vector tail.
+  std::mt19937_64 rng(13);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  for (int n = 1; n <= 67; ++n) {
+    std::vector<double> re(n), im(n);
+    for (int k = 0; k < n; ++k) {
+      re[k] = -760.0 + 1469.0 * unit(rng);
+      im[k] = std::copysign(std::pow(10.0, -12.0 + 17.5 * unit(rng)), unit(rng) - 0.5);
+    }
+    if (n % 5 == 0) re[n / 2] = 800.0;  // one element outside the range
+    std::vector<Complex> wide(n), portable(n);
+    ExpComplexMany(re.data(), im.data(), wide.data(), n);
+    ExpComplexManyPortable(re.data(), im.data(), portable.data(), n);
+    for (int k = 0; k < n; ++k) {
+      ASSERT_TRUE(SameBits(wide[k], portable[k]))
+          << "n = " << n << ", k = " << k << ": " << wide[k] << " vs " << portable[k];
+    }
+  }
+}
+
 TEST(ExpComplexMany, OutsideItsRangeIsStdExp) {
   constexpr double kInf = std::numeric_limits<double>::infinity();
   constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
