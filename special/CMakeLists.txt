@@ -18,8 +18,8 @@ if(FRODE_WITH_MULTIPRECISION)
 endif()
 frode_set_warnings(frode_special)
 
-# double_double.h, complex_exp.h and mittag_leffler_multiprecision.h are internal
-# (namespace internal).
+# double_double.h, complex_exp.h, reciprocal_gamma.h and mittag_leffler_multiprecision.h
+# are internal (namespace internal).
 frode_install_headers(special PUBLIC mittag_leffler.h)
 
 # The evaluation loops take square roots of squared moduli (never negative): without errno
