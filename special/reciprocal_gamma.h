@@ -22,10 +22,11 @@
 //    (a - 2 round(a/2) and 1/2 - |t| are exact), so it keeps its relative accuracy next
 //    to the integers, where 1/Gamma(x) is small.
 //  - non-positive integers: 0 exactly; elsewhere (|x| > 140, NaN): 1/std::tgamma(x).
-// Measured against mpmath on 2e5 arguments in [-140, 140] (tests/special/
-// reciprocal_gamma_test.cc holds 400 of them at 20 digits): within 3 ulp where glibc's
-// tgamma reciprocal is within 3 ulp as well; the Mittag-Leffler estimates count a few eps
-// of relative rounding per coefficient (docs/mittag-leffler.md).
+// Measured against mpmath on 2e5 arguments in [-140, 140]: relative error at most 3.1 eps
+// (mean 0.3-0.6 eps per branch), where glibc's 1/tgamma reaches 3.5 eps; the test
+// (tests/special/reciprocal_gamma_test.cc) holds 417 mpmath values to ~32 digits. The
+// Mittag-Leffler estimates count a few eps of relative rounding per coefficient (4 eps
+// sum|terms|, docs/mittag-leffler.md), which this stays inside as tgamma did.
 
 #include <cmath>
 
