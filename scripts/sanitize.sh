@@ -10,7 +10,8 @@
 #         instrumentation and the fuzz stage links its harnesses against them instead of
 #         compiling the libraries a second time (about 4 of the fuzz stage's 8 minutes).
 #   tsan  clang, -DFRODE_SANITIZE=thread: the threaded paths (FRODE_TSAN_TESTS): parallel
-#         solves with every scheme and history, the automobile robustness grid and loops on
+#         solves with every scheme and history, the fft history's planner thread
+#         (FftPlanAhead), the automobile robustness grid and loops on
 #         threads, the tuner's parallel scenarios.
 #   fuzz  clang, in the asan stage's tree (ASan + UBSan + coverage): every fuzz/<name>_fuzzer.cc
 #         (target <name>_fuzzer, binary <build>/fuzz/<name>_fuzzer, seed corpus
@@ -35,7 +36,7 @@ fuzz_seed="${FRODE_FUZZ_SEED:-1}"
 # 15-component linear and heat systems (the 3-component ones run, through the same code).
 # Seconds in Release, minutes under ASan (~100 s of the stage's wall time).
 exclude="${FRODE_SANITIZE_EXCLUDE:-^(Flmm\.HalfOrderRelaxationAtTwoToTheMinusSixteen|SoeKernels\.ConvolutionQuadratureMatchesDirect)$|^AllSchemes/CatalogOrder\.FittedOrderMatchesExpectedOrder/[a-z0-9_]+_(linear_system|heat)_(5|8|15)( |$)}"
-tsan_tests="${FRODE_TSAN_TESTS:-^(ThreadSafety\..*|DelaySolve\.ConcurrentSolvesOfOneProblemGiveTheSerialResult|AutomobileSimulate\.RunsOnSeveralThreadsWithIdenticalResults|AutomobileSampled\.PaperClaimsHoldAtTheBoxCornersAndCentre|TuningProblem\..*|TuneAutomobile\..*)$}"
+tsan_tests="${FRODE_TSAN_TESTS:-^(ThreadSafety\..*|FftPlanAhead\..*|DelaySolve\.ConcurrentSolvesOfOneProblemGiveTheSerialResult|AutomobileSimulate\.RunsOnSeveralThreadsWithIdenticalResults|AutomobileSampled\.PaperClaimsHoldAtTheBoxCornersAndCentre|TuningProblem\..*|TuneAutomobile\..*)$}"
 
 stages=("$@")
 [ ${#stages[@]} -gt 0 ] || stages=(asan tsan fuzz)

@@ -83,6 +83,11 @@ class PlanCache {
     ReleaseFftwIfUnused();
   }
 
+  bool Has(std::size_t length, Placement placement) {
+    std::lock_guard<std::mutex> lock(lookup_mutex_);
+    return plans_.count({length, placement}) != 0;
+  }
+
   const RealFftPlan& Get(std::size_t length, Placement placement) {
     {
       std::lock_guard<std::mutex> lock(lookup_mutex_);
@@ -208,6 +213,14 @@ const RealFftPlan& CachedRealFftPlan(std::size_t length, Placement placement) {
                              "(from a static destructor)");
   }
   return Cache().Get(length, placement);
+}
+
+bool HasCachedRealFftPlan(std::size_t length, Placement placement) {
+  {
+    std::lock_guard<std::mutex> lock(planner_mutex);
+    if (cache_destroyed) return false;
+  }
+  return Cache().Has(length, placement);
 }
 
 bool ImportWisdom(const std::string& path) {

@@ -68,6 +68,9 @@ class RealFftPlan {
 // plan memory when done.
 const RealFftPlan& CachedRealFftPlan(std::size_t length, Placement placement);
 
+// Whether CachedRealFftPlan already holds this plan (so that asking for it plans nothing).
+bool HasCachedRealFftPlan(std::size_t length, Placement placement);
+
 // FFTW wisdom: FFTW's record of which algorithm it chose for a transform, so that planning
 // it again skips the search. The build writes the wisdom of the fft history's lengths
 // (solvers/history/fft_wisdom.h) and the first plan of the process imports it, once;

@@ -9,9 +9,13 @@
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
-#include <stdexcept>
+#include <condition_variable>
+#include <exception>
+#include <mutex>
 #include <new>
 #include <sstream>
+#include <stdexcept>
+#include <system_error>
 #include <thread>
 #include <vector>
 
@@ -121,18 +125,34 @@ std::size_t LayoutBytes(const Layout& layout, int dimension, std::size_t capacit
   return sizeof(double) * doubles;
 }
 
+// The arrays carved out of the arena (below): stored g, per kernel the ring and the reversed
+// lags, two work arrays per thread, per FFT block size one spectrum per kernel.
+std::size_t ArenaArrays(const Layout& layout, int num_kernels) {
+  const std::size_t k = static_cast<std::size_t>(num_kernels);
+  return 1 + 2 * k + 2 * static_cast<std::size_t>(layout.threads) + layout.blocks.size() * k;
+}
+
 // Zero-initialised, 64-byte aligned storage for the big arrays. Large ones come straight
 // from mmap: anonymous pages are zero without a memset pass and are faulted in only when
 // first written, and on Linux they are marked for transparent huge pages, which cuts the
-// page faults (a visible cost at 2^20 steps on a VM) by a factor of 512.
+// page faults by a factor of 512. On this project's VMs a fault costs 5-20 us (the trap,
+// not the page: MAP_POPULATE fills 4 KiB pages at ~1 us each, a 2 MiB huge page is cleared
+// in ~0.15 ms), so the size is rounded up to whole huge pages: the tail of the last one
+// would otherwise be faulted in 4 KiB at a time (~390 faults for the 2^16-step arena).
 class ZeroedArray {
  public:
+  // The bytes an array of `bytes` holds once touched: from kMmapBytes on, whole huge pages.
+  static std::size_t HeldBytes(std::size_t bytes) {
+    return bytes >= kMmapBytes ? RoundUp(bytes, kHugePage) : bytes;
+  }
+
   ZeroedArray() = default;
   explicit ZeroedArray(std::size_t count) : count_(count) {
     if (count == 0) return;
     const std::size_t bytes = sizeof(double) * count;
     if (bytes >= kMmapBytes) {
-      mapped_bytes_ = bytes + kHugePage;
+      // One huge page more than held, for aligning the start.
+      mapped_bytes_ = HeldBytes(bytes) + kHugePage;
       void* p = mmap(nullptr, mapped_bytes_, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS,
                      -1, 0);
       if (p == MAP_FAILED) throw std::bad_alloc();
@@ -140,7 +160,7 @@ class ZeroedArray {
       const auto start = (reinterpret_cast<std::uintptr_t>(p) + kHugePage - 1) & ~(kHugePage - 1);
       data_ = reinterpret_cast<double*>(start);
 #ifdef MADV_HUGEPAGE
-      madvise(data_, bytes, MADV_HUGEPAGE);  // advice only; failure is harmless
+      madvise(data_, HeldBytes(bytes), MADV_HUGEPAGE);  // advice only; failure is harmless
 #endif
     } else {
       void* p = nullptr;
@@ -163,7 +183,7 @@ class ZeroedArray {
 
  private:
   static constexpr std::size_t kMmapBytes = std::size_t{1} << 21;
-  static constexpr std::uintptr_t kHugePage = std::uintptr_t{1} << 21;
+  static constexpr std::size_t kHugePage = std::size_t{1} << 21;
   void Release() {
     if (mapped_) {
       munmap(mapped_, mapped_bytes_);
@@ -200,8 +220,15 @@ class ArraySpan {
 class Arena {
  public:
   // LayoutBytes' doubles plus the alignment padding of at most `arrays` arrays.
-  Arena(std::size_t doubles, std::size_t arrays)
-      : block_(doubles + arrays * (kSlotAlignDoubles - 1)) {}
+  static std::size_t Doubles(std::size_t doubles, std::size_t arrays) {
+    return doubles + arrays * (kSlotAlignDoubles - 1);
+  }
+  // What an arena of these arrays holds once touched (the memory estimate).
+  static std::size_t HeldBytes(std::size_t doubles, std::size_t arrays) {
+    return ZeroedArray::HeldBytes(sizeof(double) * Doubles(doubles, arrays));
+  }
+
+  Arena(std::size_t doubles, std::size_t arrays) : block_(Doubles(doubles, arrays)) {}
   ArraySpan Take(std::size_t count) {
     const std::size_t start = used_;
     used_ += RoundUp(count, kSlotAlignDoubles);
@@ -220,21 +247,21 @@ struct Level {
   std::size_t block = 0;
   bool uses_fft = false;
   const fft::RealFftPlan* plan = nullptr;  // length 2L, in place, from the process-wide cache
-  ArraySpan spectrum;  // complex, interleaved: kernel k at doubles [2k(L+1), 2(k+1)(L+1))
+  std::vector<ArraySpan> spectra;  // per kernel, L + 1 complex bins interleaved (re, im)
 };
 
 using ConstVectorMap = Eigen::Map<const Eigen::VectorXd>;
 
 class FftHistoryConvolution final : public HistoryConvolution {
  public:
-  FftHistoryConvolution(const HistorySetup& setup, std::size_t base_block, int threads)
+  FftHistoryConvolution(const HistorySetup& setup, const FftHistoryOptions& options)
       : dimension_(setup.dimension),
         capacity_(setup.capacity),
         num_kernels_(static_cast<int>(setup.kernels.size())),
-        layout_(MakeLayout(setup.dimension, setup.capacity, num_kernels_, base_block, threads)),
+        layout_(MakeLayout(setup.dimension, setup.capacity, num_kernels_, options.base_block,
+                           options.threads)),
         arena_(LayoutBytes(layout_, dimension_, capacity_, num_kernels_) / sizeof(double),
-               1 + 2 * static_cast<std::size_t>(num_kernels_) +
-                   2 * static_cast<std::size_t>(layout_.threads) + layout_.blocks.size()) {
+               ArenaArrays(layout_, num_kernels_)) {
     const std::size_t d = static_cast<std::size_t>(dimension_);
     const std::size_t columns = capacity_ + 1;
     // One column more than the capacity: schemes append their last g_N after the last
@@ -263,8 +290,26 @@ class FftHistoryConvolution final : public HistoryConvolution {
       Level& level = levels_[l];
       level.block = layout_.blocks[l];
       level.uses_fft = layout_.uses_fft[l];
-      if (level.uses_fft) PrepareLevel(level, setup.kernels);
+      if (!level.uses_fft) continue;
+      level.spectra.resize(num_kernels_);
+      for (ArraySpan& spectrum : level.spectra) spectrum = arena_.Take(2 * (level.block + 1));
     }
+    if (PlansAhead(options.planning)) {
+      StartPlanner();
+    } else {
+      PrepareEveryLevel();
+    }
+  }
+
+  // A planner thread still at work is told to stop after its current level, and joined
+  // before the arrays it writes go away.
+  ~FftHistoryConvolution() override {
+    if (!planner_.joinable()) return;
+    {
+      std::lock_guard<std::mutex> lock(planner_mutex_);
+      stop_planning_ = true;
+    }
+    planner_.join();
   }
 
   void Append(const Eigen::Ref<const Eigen::VectorXd>& g) override {
@@ -290,8 +335,7 @@ class FftHistoryConvolution final : public HistoryConvolution {
     // m is an odd multiple of L; its square feeds outputs [m, m + L). Only one L per m.
     if (m > capacity_ || m % layout_.base_block != 0) return;
     const std::size_t block = m & (~m + 1);
-    const int level = std::countr_zero(block / layout_.base_block);
-    AddSquare(levels_[level], m);
+    AddSquare(static_cast<std::size_t>(std::countr_zero(block / layout_.base_block)), m);
   }
 
   void Sum(int kernel, Eigen::Ref<Eigen::VectorXd> out) override {
@@ -328,39 +372,113 @@ class FftHistoryConvolution final : public HistoryConvolution {
     for (const Work& w : work_) doubles += w.x.size() + w.y.size();
     for (const ArraySpan& f : future_) doubles += f.size();
     for (const ArraySpan& r : reversed_lag_) doubles += r.size();
-    for (const Level& level : levels_) doubles += level.spectrum.size();
+    for (const Level& level : levels_)
+      for (const ArraySpan& spectrum : level.spectra) doubles += spectrum.size();
     return sizeof(double) * doubles;
   }
 
+  bool planned_ahead() const { return planned_ahead_; }
+
  private:
-  void PrepareLevel(Level& level, const std::vector<HistoryKernel>& kernels) {
+  // Planning ahead (fft.h): automatically when a plan of this history is not in the
+  // process's cache yet and a second core can make it while the small blocks run.
+  bool PlansAhead(FftPlanning planning) const {
+    if (planning != FftPlanning::kAutomatic) return planning == FftPlanning::kAhead;
+    const bool all_cached = std::all_of(levels_.begin(), levels_.end(), [](const Level& level) {
+      return !level.uses_fft || fft::HasCachedRealFftPlan(2 * level.block, fft::Placement::kInPlace);
+    });
+    // Checked second: it reads /sys (~20 us), too much for every warm solve.
+    return !all_cached && std::thread::hardware_concurrency() >= 2;
+  }
+
+  // Without a planner thread: everything now, on the calling thread.
+  void PrepareEveryLevel() {
+    for (Level& level : levels_) PrepareLevel(level);
+    levels_prepared_ = levels_.size();
+    levels_seen_prepared_ = levels_.size();
+  }
+
+  // Its plan and each kernel's spectrum of the lags 1..2L-1 that every square of this size
+  // uses (lags beyond the capacity never reach an output n <= capacity and are zero),
+  // transformed in place in the spectrum's own aligned array. Reads only reversed_lag_
+  // (lag[s] = rev[capacity - s]) and writes only this level, so the planner thread may run
+  // it while the solve thread works on the levels before.
+  void PrepareLevel(Level& level) const {
+    if (!level.uses_fft) return;
     const std::size_t block = level.block;
     // Cached for the process: every later solve reuses the lengths (see fft.h).
     level.plan = &fft::CachedRealFftPlan(2 * block, fft::Placement::kInPlace);
-    // Spectrum of the lags 1..2L-1 that every square of this size uses; lags beyond the
-    // capacity never reach an output n <= capacity and are zero.
-    const std::size_t bins = block + 1;
-    level.spectrum = arena_.Take(2 * bins * static_cast<std::size_t>(num_kernels_));
     const double scale = 1.0 / static_cast<double>(2 * block);
     const std::size_t last_lag = std::min(2 * block - 1, capacity_);
-    double* x = work_[0].x.data();
     for (int k = 0; k < num_kernels_; ++k) {
+      double* x = level.spectra[k].data();
+      const double* rev = reversed_lag_[k].data();
       std::fill(x, x + 2 * block + 2, 0.0);
-      for (std::size_t s = 1; s <= last_lag; ++s) x[s] = kernels[k].lag[s] * scale;
+      for (std::size_t s = 1; s <= last_lag; ++s) x[s] = rev[capacity_ - s] * scale;
       level.plan->Forward(x, x);
-      std::copy(x, x + 2 * bins, level.spectrum.data() + 2 * bins * static_cast<std::size_t>(k));
     }
+  }
+
+  // The planner thread prepares the levels in order of need (block size L is first used
+  // at step L), publishing each under planner_mutex_; the solve thread waits only for a
+  // level it needs that is not ready (WaitUntilPrepared). A failure (FFTW out of memory)
+  // is kept and thrown by the Append that needs the level. If no thread can be started,
+  // everything is prepared here, as without planning ahead.
+  void StartPlanner() {
+    planned_ahead_ = true;
+    try {
+      planner_ = std::thread([this] { RunPlanner(); });
+    } catch (const std::system_error&) {
+      planned_ahead_ = false;
+      PrepareEveryLevel();
+    }
+  }
+
+  void RunPlanner() {
+    for (std::size_t l = 0; l < levels_.size(); ++l) {
+      {
+        std::lock_guard<std::mutex> lock(planner_mutex_);
+        if (stop_planning_) return;
+      }
+      std::exception_ptr failure;
+      try {
+        PrepareLevel(levels_[l]);
+      } catch (...) {
+        failure = std::current_exception();
+      }
+      {
+        std::lock_guard<std::mutex> lock(planner_mutex_);
+        if (failure) {
+          planning_failure_ = failure;
+        } else {
+          levels_prepared_ = l + 1;
+        }
+      }
+      level_prepared_.notify_one();
+      if (failure) return;
+    }
+  }
+
+  // Called by the solve thread before level `l`'s first transform.
+  void WaitUntilPrepared(std::size_t l) {
+    if (l < levels_seen_prepared_) return;
+    std::unique_lock<std::mutex> lock(planner_mutex_);
+    level_prepared_.wait(lock, [&] { return levels_prepared_ > l || planning_failure_; });
+    if (levels_prepared_ <= l) std::rethrow_exception(planning_failure_);
+    levels_seen_prepared_ = levels_prepared_;
   }
 
   // Adds the square  inputs [m - L, m) x outputs [m, m + P)  to the future contributions,
   // P = min(L, capacity + 1 - m).
-  void AddSquare(const Level& level, std::size_t m) {
+  void AddSquare(std::size_t l, std::size_t m) {
+    const Level& level = levels_[l];
     const std::size_t block = level.block;
     const std::size_t begin = m - block;
     const std::size_t outputs = std::min(block, capacity_ + 1 - m);
     if (!level.uses_fft || SquareGoesDirect(block, outputs, num_kernels_)) {
       AddSquareDirectly(block, begin, m, outputs);
     } else {
+      WaitUntilPrepared(l);
       AddSquareByFft(level, begin, m, outputs);
     }
   }
@@ -447,7 +565,7 @@ class FftHistoryConvolution final : public HistoryConvolution {
         level.plan->Forward(xb, xb);
       }
       for (int k = 0; k < num_kernels_; ++k) {
-        const double* w = level.spectrum.data() + 2 * bins * static_cast<std::size_t>(k);
+        const double* w = level.spectra[k].data();
         for (std::size_t b = 0; b < chunk; ++b) {
           // Complex product bin by bin, in real arithmetic so that it vectorises
           // (std::complex's operator* carries C99 inf/nan recovery).
@@ -496,6 +614,18 @@ class FftHistoryConvolution final : public HistoryConvolution {
   std::vector<Level> levels_;             // block sizes r, 2r, 4r, ...
   std::vector<Work> work_;                // one per thread (layout_.threads)
   std::size_t size_ = 0;
+
+  // Planning ahead. planner_mutex_ guards levels_prepared_ (levels [0, n) have their plan
+  // and spectra), stop_planning_ and planning_failure_ while the planner thread runs;
+  // levels_seen_prepared_ is the solve thread's copy, so that a prepared level costs no lock.
+  bool planned_ahead_ = false;
+  std::mutex planner_mutex_;
+  std::condition_variable level_prepared_;
+  std::size_t levels_prepared_ = 0;
+  bool stop_planning_ = false;
+  std::exception_ptr planning_failure_;
+  std::size_t levels_seen_prepared_ = 0;
+  std::thread planner_;  // last: started when everything above exists
 };
 
 }  // namespace
@@ -514,6 +644,17 @@ std::unique_ptr<HistoryConvolution> CreateFftHistoryConvolution(const HistorySet
 std::unique_ptr<HistoryConvolution> CreateFftHistoryConvolution(const HistorySetup& setup,
                                                                std::size_t base_block,
                                                                int threads, std::string* error) {
+  FftHistoryOptions options;
+  options.base_block = base_block;
+  options.threads = threads;
+  return CreateFftHistoryConvolution(setup, options, error);
+}
+
+std::unique_ptr<HistoryConvolution> CreateFftHistoryConvolution(const HistorySetup& setup,
+                                                               const FftHistoryOptions& options,
+                                                               std::string* error) {
+  const std::size_t base_block = options.base_block;
+  const int threads = options.threads;
   auto fail = [&](std::string message) -> std::unique_ptr<HistoryConvolution> {
     if (error) *error = std::move(message);
     return nullptr;
@@ -539,7 +680,7 @@ std::unique_ptr<HistoryConvolution> CreateFftHistoryConvolution(const HistorySet
       return fail(msg.str());
     }
   }
-  return std::make_unique<FftHistoryConvolution>(setup, base_block, threads);
+  return std::make_unique<FftHistoryConvolution>(setup, options);
 }
 
 std::size_t EstimateFftHistoryBytes(int dimension, std::size_t capacity, int num_kernels) {
@@ -552,12 +693,19 @@ std::size_t EstimateFftHistoryBytes(int dimension, std::size_t capacity, int num
   dimension = std::max(dimension, 1);
   num_kernels = std::max(num_kernels, 0);
   const Layout layout = MakeLayout(dimension, capacity, num_kernels, base_block, 0);
-  return LayoutBytes(layout, dimension, capacity, num_kernels) + layout.plan_bytes;
+  return Arena::HeldBytes(LayoutBytes(layout, dimension, capacity, num_kernels) / sizeof(double),
+                          ArenaArrays(layout, num_kernels)) +
+         layout.plan_bytes;
 }
 
 std::size_t FftHistoryAllocatedBytes(const HistoryConvolution& history) {
   const auto* fft = dynamic_cast<const FftHistoryConvolution*>(&history);
   return fft ? fft->AllocatedBytes() : 0;
+}
+
+bool FftHistoryPlansAhead(const HistoryConvolution& history) {
+  const auto* fft = dynamic_cast<const FftHistoryConvolution*>(&history);
+  return fft && fft->planned_ahead();
 }
 
 }  // namespace frode

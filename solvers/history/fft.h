@@ -33,7 +33,8 @@ namespace frode {
 // per Append. The transforms' plans (one in-place r2c/c2r pair per length) come from the
 // process-wide cache of solvers/fft/real_fft.h, so only the first solve pays for planning,
 // and that planning is cut from ~85 ms to ~15 ms of CPU at 2^16 steps by the FFTW wisdom
-// the build writes for these lengths (solvers/history/fft_wisdom.h: same plans, same bits).
+// the build writes for these lengths (solvers/history/fft_wisdom.h: same plans, same bits)
+// and, in a fresh process, made on a second core while the first steps run (FftPlanning).
 //
 // Memory (bytes; d = dimension, C = capacity, K = kernels, L_max the largest block size
 // computed by FFT, R = floor((C+1)/2) + 1, B components transformed at a time,
@@ -43,6 +44,7 @@ namespace frode {
 //     + K (C+1)            lag weights (reversed copy)
 //     + K sum_L 2 (L+1)    weight spectra over the FFT block sizes (< 4 K L_max)
 //     + 2 T B S ]          FFT work arrays, S = 2 L_max + 2 rounded up to 8, T threads
+//   (each array padded to 64 bytes; from 2 MiB on, the whole rounded up to 2 MiB huge pages)
 //   + FFTW's plans: fft::PlanBytes(2L) = 20 (2L) + 32768 bytes per FFT block size L.
 // EstimateFftHistoryBytes returns exactly this before anything is allocated: for ABM
 // (K = 2) about 15 (C+1) doubles at d = 1 (120 MB at C = 2^20; direct: 5) and about
@@ -76,6 +78,40 @@ std::unique_ptr<HistoryConvolution> CreateFftHistoryConvolution(const HistorySet
 std::unique_ptr<HistoryConvolution> CreateFftHistoryConvolution(const HistorySetup& setup,
                                                                std::size_t base_block,
                                                                int threads, std::string* error);
+
+// When the transforms of the block sizes are prepared: their FFTW plans (from the process
+// cache, fft::CachedRealFftPlan) and the spectra of the lag weights. Block size L is first
+// needed at step L, so the small ones are needed at once and the largest, whose plans cost
+// the most (FFTW computes their twiddle factors: ~2/3 of the ~15 ms of planning a fresh
+// 2^16-step solve needs), only half-way through. Planning ahead prepares them in that order
+// on a thread of its own while the solve thread runs the steps, and the solve thread waits
+// for a block size only if it reaches it before it is ready: in a fresh process, on a
+// second core, the planning is hidden behind the first half of the solve. The plans and
+// spectra are the same either way, so every sum is bit-identical; planning stays
+// serialised in real_fft.cc's planner lock, so concurrent solves change nothing either.
+// The thread is joined (told to stop after its current length) when the history is
+// destroyed; a planning failure (FFTW out of memory) is thrown by the Append that needs
+// the block size.
+enum class FftPlanning {
+  kAutomatic,      // ahead when a plan is not cached yet and there are >= 2 cores
+  kInConstructor,  // everything before the constructor returns, on the calling thread
+  kAhead,          // always on a planner thread, even with every plan cached (tests)
+};
+
+struct FftHistoryOptions {
+  std::size_t base_block = kFftHistoryDefaultBaseBlock;  // a power of two >= 1
+  int threads = 0;                                       // 0 = automatic (above)
+  FftPlanning planning = FftPlanning::kAutomatic;
+};
+
+// The factory with every option.
+std::unique_ptr<HistoryConvolution> CreateFftHistoryConvolution(const HistorySetup& setup,
+                                                               const FftHistoryOptions& options,
+                                                               std::string* error);
+
+// Whether an fft strategy object prepares its transforms on a planner thread (false if
+// `history` is not one). Lets tests see which path a solve took.
+bool FftHistoryPlansAhead(const HistoryConvolution& history);
 
 // The bytes the strategy will hold (the formula above), for the memory guard.
 std::size_t EstimateFftHistoryBytes(int dimension, std::size_t capacity, int num_kernels);

@@ -263,15 +263,23 @@ TEST(FftHistoryEstimate, IsMonotoneInCapacityDimensionAndKernels) {
     EXPECT_GE(bytes, previous) << "capacity " << capacity;
     previous = bytes;
   }
-  for (int p = 10; p <= 24; ++p) {
+  // From 2 MiB on the arena is whole 2 MiB huge pages (fft.h), so a small step may round
+  // to the same estimate; below, every step grows it, and a larger step always does.
+  const auto expect_grows = [](std::size_t smaller, std::size_t larger) {
+    EXPECT_LE(smaller, larger);
+    if (larger < (std::size_t{2} << 20)) EXPECT_LT(smaller, larger);
+  };
+  for (int p = 10; p <= 24; ++p) {  // across a power of two a block size appears
     const std::size_t c = std::size_t{1} << p;
-    EXPECT_LT(EstimateFftHistoryBytes(1, c - 1, 2), EstimateFftHistoryBytes(1, c, 2));
-    EXPECT_LT(EstimateFftHistoryBytes(1, c, 2), EstimateFftHistoryBytes(1, c + 1, 2));
+    expect_grows(EstimateFftHistoryBytes(1, c - 1, 2), EstimateFftHistoryBytes(1, c, 2));
+    expect_grows(EstimateFftHistoryBytes(1, c, 2), EstimateFftHistoryBytes(1, c + 1, 2));
+    EXPECT_LT(EstimateFftHistoryBytes(1, c, 2), EstimateFftHistoryBytes(1, 2 * c, 2));
   }
   for (int d = 1; d < 40; ++d)
-    EXPECT_LT(EstimateFftHistoryBytes(d, 4096, 2), EstimateFftHistoryBytes(d + 1, 4096, 2));
+    expect_grows(EstimateFftHistoryBytes(d, 4096, 2), EstimateFftHistoryBytes(d + 1, 4096, 2));
+  EXPECT_LT(EstimateFftHistoryBytes(20, 4096, 2), EstimateFftHistoryBytes(40, 4096, 2));
   for (int k = 0; k < 4; ++k)
-    EXPECT_LT(EstimateFftHistoryBytes(3, 4096, k), EstimateFftHistoryBytes(3, 4096, k + 1));
+    expect_grows(EstimateFftHistoryBytes(3, 4096, k), EstimateFftHistoryBytes(3, 4096, k + 1));
   // Large sizes must not overflow or wrap around.
   EXPECT_GT(EstimateFftHistoryBytes(10000, std::size_t{1} << 20, 2),
             EstimateFftHistoryBytes(10000, std::size_t{1} << 12, 2));
