@@ -3,15 +3,21 @@
 #include <fftw3.h>
 
 #include <algorithm>
+#include <atomic>
+#include <condition_variable>
 #include <cstdlib>
 #include <cstring>
 #include <limits>
 #include <map>
 #include <mutex>
 #include <new>
+#include <set>
 #include <stdexcept>
 #include <string>
+#include <system_error>
+#include <thread>
 #include <utility>
+#include <vector>
 
 namespace frode::fft {
 namespace {
@@ -89,21 +95,40 @@ class PlanCache {
   }
 
   const RealFftPlan& Get(std::size_t length, Placement placement) {
-    {
-      std::lock_guard<std::mutex> lock(lookup_mutex_);
-      const auto it = plans_.find({length, placement});
+    const Key key{length, placement};
+    std::unique_lock<std::mutex> lock(lookup_mutex_);
+    // A plan another thread is making is waited for, not made twice: with a background
+    // planner (PlanInBackground) working through the same lengths, each is planned once.
+    for (;;) {
+      const auto it = plans_.find(key);
       if (it != plans_.end()) return it->second;
+      if (in_flight_.count(key) == 0) break;
+      planned_.wait(lock);
     }
-    // Planned outside lookup_mutex_ (the plan takes the planner lock), then inserted; a
-    // second thread planning the same length meanwhile loses its copy, harmlessly.
-    RealFftPlan plan(length, placement);
-    std::lock_guard<std::mutex> lock(lookup_mutex_);
-    return plans_.try_emplace({length, placement}, std::move(plan)).first->second;
+    in_flight_.insert(key);
+    lock.unlock();
+    // Planned outside lookup_mutex_ (the plan takes the planner lock), then inserted.
+    try {
+      RealFftPlan plan(length, placement);
+      lock.lock();
+      in_flight_.erase(key);
+      const RealFftPlan& cached = plans_.try_emplace(key, std::move(plan)).first->second;
+      planned_.notify_all();
+      return cached;
+    } catch (...) {
+      if (!lock.owns_lock()) lock.lock();
+      in_flight_.erase(key);
+      planned_.notify_all();  // a waiter plans it itself (and fails the same way)
+      throw;
+    }
   }
 
  private:
+  using Key = std::pair<std::size_t, Placement>;
   std::mutex lookup_mutex_;
-  std::map<std::pair<std::size_t, Placement>, RealFftPlan> plans_;
+  std::condition_variable planned_;
+  std::map<Key, RealFftPlan> plans_;
+  std::set<Key> in_flight_;  // being planned by some thread, lookup_mutex_ held to change
 };
 
 std::size_t AlignedBytes(std::size_t count) {
@@ -134,6 +159,47 @@ class UntouchedArray {
 PlanCache& Cache() {
   static PlanCache cache;
   return cache;
+}
+
+// PlanInBackground's one thread. Made after the cache (Background() constructs the cache
+// first), so destroyed before it: at exit the thread stops after its current length and is
+// joined while the cache still exists.
+class BackgroundPlanner {
+ public:
+  ~BackgroundPlanner() {
+    stop_ = true;
+    if (thread_.joinable()) thread_.join();
+  }
+  void Start(const std::vector<std::size_t>& lengths, Placement placement) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (started_) return;
+    started_ = true;
+    try {
+      thread_ = std::thread([this, lengths, placement] {
+        try {
+          for (std::size_t length : lengths) {
+            if (stop_) return;
+            CachedRealFftPlan(length, placement);
+          }
+        } catch (...) {
+          // The caller's own CachedRealFftPlan plans again and reports.
+        }
+      });
+    } catch (const std::system_error&) {
+    }
+  }
+
+ private:
+  std::mutex mutex_;
+  bool started_ = false;
+  std::atomic<bool> stop_{false};
+  std::thread thread_;
+};
+
+BackgroundPlanner& Background() {
+  Cache();
+  static BackgroundPlanner planner;
+  return planner;
 }
 
 }  // namespace
@@ -221,6 +287,10 @@ bool HasCachedRealFftPlan(std::size_t length, Placement placement) {
     if (cache_destroyed) return false;
   }
   return Cache().Has(length, placement);
+}
+
+void PlanInBackground(const std::vector<std::size_t>& lengths, Placement placement) {
+  Background().Start(lengths, placement);
 }
 
 bool ImportWisdom(const std::string& path) {

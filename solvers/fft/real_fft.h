@@ -3,6 +3,7 @@
 
 #include <cstddef>
 #include <string>
+#include <vector>
 
 namespace frode::fft {
 
@@ -70,6 +71,14 @@ const RealFftPlan& CachedRealFftPlan(std::size_t length, Placement placement);
 
 // Whether CachedRealFftPlan already holds this plan (so that asking for it plans nothing).
 bool HasCachedRealFftPlan(std::size_t length, Placement placement);
+
+// Once per process (later calls do nothing): makes the cached plans of `lengths`, in order,
+// on a background thread, and returns at once. The first plan of a process also imports
+// the wisdom and sets up FFTW's planner (~3 ms), so a caller that knows transforms are
+// coming can start this before the work that precedes them and find the planner ready.
+// The thread is joined at exit, before the cache goes; failures are left to the caller's
+// own CachedRealFftPlan, which plans again. No thread (and no error) if none can start.
+void PlanInBackground(const std::vector<std::size_t>& lengths, Placement placement);
 
 // FFTW wisdom: FFTW's record of which algorithm it chose for a transform, so that planning
 // it again skips the search. The build writes the wisdom of the fft history's lengths

@@ -703,6 +703,21 @@ std::size_t FftHistoryAllocatedBytes(const HistoryConvolution& history) {
   return fft ? fft->AllocatedBytes() : 0;
 }
 
+void StartFftHistoryPlanning(std::size_t capacity) {
+  // The lengths of the default base block in order of need. One kernel transforms the
+  // fewest block sizes (SquareGoesDirect), so no length is planned that the history, with
+  // one kernel or more, does not use.
+  const Layout layout = MakeLayout(1, capacity, 1, kFftHistoryDefaultBaseBlock, 1);
+  std::vector<std::size_t> lengths;
+  for (std::size_t l = 0; l < layout.blocks.size(); ++l)
+    if (layout.uses_fft[l]) lengths.push_back(2 * layout.blocks[l]);
+  const bool all_cached = std::all_of(lengths.begin(), lengths.end(), [](std::size_t length) {
+    return fft::HasCachedRealFftPlan(length, fft::Placement::kInPlace);
+  });
+  if (all_cached || std::thread::hardware_concurrency() < 2) return;
+  fft::PlanInBackground(lengths, fft::Placement::kInPlace);
+}
+
 bool FftHistoryPlansAhead(const HistoryConvolution& history) {
   const auto* fft = dynamic_cast<const FftHistoryConvolution*>(&history);
   return fft && fft->planned_ahead();

@@ -109,6 +109,14 @@ std::unique_ptr<HistoryConvolution> CreateFftHistoryConvolution(const HistorySet
                                                                const FftHistoryOptions& options,
                                                                std::string* error);
 
+// For a caller about to compute the weights of an fft history of this capacity (the
+// product-integration schemes' GroupedHistory): in a fresh process with a second core,
+// starts the planning of its first block size in the background (fft::PlanInBackground),
+// so that FFTW's wisdom import and planner set-up (~3 ms, the one part of planning ahead
+// the first steps would otherwise wait for) overlap the weights. Returns at once; does
+// nothing once that plan is cached or on one core. Changes no result.
+void StartFftHistoryPlanning(std::size_t capacity);
+
 // Whether an fft strategy object prepares its transforms on a planner thread (false if
 // `history` is not one). Lets tests see which path a solve took.
 bool FftHistoryPlansAhead(const HistoryConvolution& history);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "frode/solvers/history/fft.h"
 #include "frode/solvers/history/soe.h"
 #include "frode/solvers/options.h"
 #include "frode/solvers/timer.h"
@@ -45,6 +46,8 @@ bool GroupedHistory::Initialize(HistoryType type, const Mesh& mesh, const Eigen:
   groups_ = GroupByOrder(alpha);
   single_group_ = groups_.size() == 1;
   histories_.clear();
+  // FFTW's set-up in the background while the weights are computed (fft.h).
+  if (type == HistoryType::kFft) StartFftHistoryPlanning(capacity);
   for (const OrderGroup& group : groups_) {
     HistorySetup setup;
     setup.dimension = static_cast<int>(group.components.size());

@@ -181,6 +181,27 @@ TEST(FftPlanAhead, AutomaticPlansAheadOnlyWhenAPlanIsMissing) {
   EXPECT_EQ(RunHistory(*second, capacity, 4), sums);
 }
 
+// The background start of a fresh process (GroupedHistory calls it before the weights):
+// it plans the history's lengths into the cache, in order, each once (a length another
+// thread is planning is waited for, not planned again), and the history that follows,
+// planning ahead or not, gives the sums of preparing everything in its constructor.
+TEST(FftPlanAhead, StartingThePlanningBeforeTheWeightsChangesNoSum) {
+  const std::size_t capacity = 30000;  // lengths 64 .. 32768
+  const Mesh mesh = Mesh::Uniform(0.0, 1.0, capacity);
+  const HistorySetup setup = RandomSetup(1, capacity, &mesh, 13);
+  StartFftHistoryPlanning(capacity);
+  auto history = Create(setup, 32, FftPlanning::kAutomatic);
+  ASSERT_NE(history, nullptr);
+  const std::uint64_t sums = RunHistory(*history, capacity, 14);
+  for (std::size_t length = 64; length <= 32768; length *= 2)
+    EXPECT_TRUE(fft::HasCachedRealFftPlan(length, fft::Placement::kInPlace)) << length;
+  auto reference = Create(setup, 32, FftPlanning::kInConstructor);
+  ASSERT_NE(reference, nullptr);
+  EXPECT_EQ(RunHistory(*reference, capacity, 14), sums);
+  StartFftHistoryPlanning(capacity);  // everything cached: nothing to do
+  StartFftHistoryPlanning(0);         // no transforms at all
+}
+
 // Destroyed at once, or after a few steps, while the planner thread is still at work: it
 // stops after its current length and is joined before the arrays go (ASan, TSan).
 TEST(FftPlanAhead, AHistoryDestroyedBeforeItsPlanningIsDoneIsSafe) {
