@@ -9,9 +9,11 @@
 #   - the same for `frode --version`, the process start alone (loader, static init, CLI);
 # with the machine load (uptime) before and after, and the shared libraries the executable
 # loads (ldd). With CALLGRIND=1 it also counts the instructions of one `frode --version` and
-# one solve under valgrind's callgrind (user space, dynamic loader included): unlike times,
-# these counts are the same on a loaded machine, so before/after comparisons hold at any
-# load (the solve takes ~15 s under valgrind). Builds nothing.
+# one solve under valgrind's callgrind (user space, dynamic loader included; the solve in
+# all and on its main thread, where the solve waits for what the fft history's planning
+# threads have not finished): unlike times, these counts are the same on a loaded machine,
+# so before/after comparisons hold at any load (the solve takes ~15 s under valgrind).
+# Builds nothing.
 #
 #   bench/cold_start.sh BUILD_DIR [RUNS] [extra `frode solve` flags...]
 #   CALLGRIND=1 bench/cold_start.sh BUILD_DIR [RUNS] [flags...]
@@ -85,9 +87,21 @@ for b in "${binaries[@]}"; do echo "shared libraries loaded by $b (ldd): $(ldd "
 if [[ "${CALLGRIND:-0}" == 1 ]]; then
   count() { valgrind --tool=callgrind --callgrind-out-file=/dev/null "$@" 2>&1 >/dev/null |
             sed -n 's/.*Collected : //p'; }
+  # The solve per thread: the main thread's count is the critical path when the fft
+  # history's planning runs on other threads (a second core), the total is all the work.
+  count_threads() {
+    local dir; dir=$(mktemp -d)
+    valgrind --tool=callgrind --separate-threads=yes --callgrind-out-file="$dir/cg" "$@" \
+      >/dev/null 2>&1
+    local main total=0 n
+    main=$(sed -n 's/^summary: //p' "$dir/cg-01")
+    for f in "$dir"/cg-*; do n=$(sed -n 's/^summary: //p' "$f"); total=$(( total + n )); done
+    echo "$total (main thread $main, $(ls "$dir"/cg-* | wc -l) threads)"
+    rm -rf "$dir"
+  }
   for b in "${binaries[@]}"; do
     echo "instructions (callgrind), $b: --version $(count "$b" --version), solve" \
-         "$(count "$b" solve --problem relaxation --alpha 0.5 --scheme abm --history fft \
+         "$(count_threads "$b" solve --problem relaxation --alpha 0.5 --scheme abm --history fft \
                 --h 2^-16 --json "$@")"
   done
 fi

@@ -55,6 +55,15 @@ constexpr int kThreadedMinDimension = 1000;
 constexpr std::size_t kThreadedMinWork = std::size_t{1} << 15;
 constexpr int kMaxHistoryThreads = 8;
 
+// Planning ahead without a missing plan pays from this many spectrum points on (fft.h).
+constexpr std::size_t kPlanAheadMinPoints = std::size_t{1} << 15;
+
+// std::thread::hardware_concurrency reads /sys (~20 us): once per process.
+bool HasSecondCore() {
+  static const bool second = std::thread::hardware_concurrency() >= 2;
+  return second;
+}
+
 int AutomaticThreads(int dimension) {
   if (dimension < kThreadedMinDimension) return 1;
   const int cores = static_cast<int>(std::thread::hardware_concurrency());
@@ -380,15 +389,20 @@ class FftHistoryConvolution final : public HistoryConvolution {
   bool planned_ahead() const { return planned_ahead_; }
 
  private:
-  // Planning ahead (fft.h): automatically when a plan of this history is not in the
-  // process's cache yet and a second core can make it while the small blocks run.
+  // Planning ahead (fft.h): automatically when a second core can take work worth a thread
+  // off the first steps: a plan not in the process's cache yet, or spectra of at least
+  // kPlanAheadMinPoints transform points (K sum 2L; ~1.5 ms of the solve thread at 2^16
+  // steps, against ~50 us to start a thread).
   bool PlansAhead(FftPlanning planning) const {
     if (planning != FftPlanning::kAutomatic) return planning == FftPlanning::kAhead;
-    const bool all_cached = std::all_of(levels_.begin(), levels_.end(), [](const Level& level) {
-      return !level.uses_fft || fft::HasCachedRealFftPlan(2 * level.block, fft::Placement::kInPlace);
-    });
-    // Checked second: it reads /sys (~20 us), too much for every warm solve.
-    return !all_cached && std::thread::hardware_concurrency() >= 2;
+    bool missing = false;
+    std::size_t points = 0;
+    for (const Level& level : levels_) {
+      if (!level.uses_fft) continue;
+      points += 2 * level.block * static_cast<std::size_t>(num_kernels_);
+      missing = missing || !fft::HasCachedRealFftPlan(2 * level.block, fft::Placement::kInPlace);
+    }
+    return (missing || points >= kPlanAheadMinPoints) && HasSecondCore();
   }
 
   // Without a planner thread: everything now, on the calling thread.
@@ -714,7 +728,7 @@ void StartFftHistoryPlanning(std::size_t capacity) {
   const bool all_cached = std::all_of(lengths.begin(), lengths.end(), [](std::size_t length) {
     return fft::HasCachedRealFftPlan(length, fft::Placement::kInPlace);
   });
-  if (all_cached || std::thread::hardware_concurrency() < 2) return;
+  if (all_cached || !HasSecondCore()) return;
   fft::PlanInBackground(lengths, fft::Placement::kInPlace);
 }
 

@@ -93,7 +93,8 @@ std::unique_ptr<HistoryConvolution> CreateFftHistoryConvolution(const HistorySet
 // destroyed; a planning failure (FFTW out of memory) is thrown by the Append that needs
 // the block size.
 enum class FftPlanning {
-  kAutomatic,      // ahead when a plan is not cached yet and there are >= 2 cores
+  kAutomatic,      // ahead on >= 2 cores when a plan is not cached yet or the spectra are
+                   // large (K sum 2L >= 2^15 points: ~1.5 ms of the solve thread at 2^16)
   kInConstructor,  // everything before the constructor returns, on the calling thread
   kAhead,          // always on a planner thread, even with every plan cached (tests)
 };

@@ -159,26 +159,32 @@ TEST(FftPlanAhead, TheColdSolveOfTheCliCaseGivesTheRecordedBits) {
   }
 }
 
-// kAutomatic plans ahead exactly when one of the history's plans is not cached (and there
-// is a second core); once a history has used all its levels, the next one plans nothing.
-TEST(FftPlanAhead, AutomaticPlansAheadOnlyWhenAPlanIsMissing) {
-  const std::size_t capacity = 20000;  // FFT block sizes 32 .. 8192: lengths 64 .. 16384
-  const Mesh mesh = Mesh::Uniform(0.0, 1.0, capacity);
-  const HistorySetup setup = RandomSetup(1, capacity, &mesh, 3);
-  bool missing = false;
-  for (std::size_t length = 64; length <= 16384; length *= 2)
-    missing = missing || !fft::HasCachedRealFftPlan(length, fft::Placement::kInPlace);
+// kAutomatic plans ahead (on a second core) when one of the history's plans is not cached,
+// or when its spectra are large enough to be worth a thread (K sum 2L >= 2^15 points);
+// once a small history has used all its levels, the next one prepares in its constructor.
+TEST(FftPlanAhead, AutomaticPlansAheadWhenAPlanIsMissingOrTheSpectraAreLarge) {
   const bool cores = std::thread::hardware_concurrency() >= 2;
-  auto first = Create(setup, 32, FftPlanning::kAutomatic);
-  ASSERT_NE(first, nullptr);
-  EXPECT_EQ(FftHistoryPlansAhead(*first), missing && cores);
-  const std::uint64_t sums = RunHistory(*first, capacity, 4);  // uses every level
-  for (std::size_t length = 64; length <= 16384; length *= 2)
-    EXPECT_TRUE(fft::HasCachedRealFftPlan(length, fft::Placement::kInPlace)) << length;
-  auto second = Create(setup, 32, FftPlanning::kAutomatic);
-  ASSERT_NE(second, nullptr);
-  EXPECT_FALSE(FftHistoryPlansAhead(*second));
-  EXPECT_EQ(RunHistory(*second, capacity, 4), sums);
+  // capacity 3000: FFT block sizes 32 .. 2048, lengths 64 .. 4096, 2 (64 + ... + 4096) =
+  // 16256 points; capacity 20000: lengths 64 .. 16384, 65408 points.
+  for (const auto& [capacity, top, large] :
+       {std::tuple{std::size_t{3000}, std::size_t{4096}, false},
+        std::tuple{std::size_t{20000}, std::size_t{16384}, true}}) {
+    const Mesh mesh = Mesh::Uniform(0.0, 1.0, capacity);
+    const HistorySetup setup = RandomSetup(1, capacity, &mesh, 3);
+    bool missing = false;
+    for (std::size_t length = 64; length <= top; length *= 2)
+      missing = missing || !fft::HasCachedRealFftPlan(length, fft::Placement::kInPlace);
+    auto first = Create(setup, 32, FftPlanning::kAutomatic);
+    ASSERT_NE(first, nullptr);
+    EXPECT_EQ(FftHistoryPlansAhead(*first), (missing || large) && cores) << capacity;
+    const std::uint64_t sums = RunHistory(*first, capacity, 4);  // uses every level
+    for (std::size_t length = 64; length <= top; length *= 2)
+      EXPECT_TRUE(fft::HasCachedRealFftPlan(length, fft::Placement::kInPlace)) << length;
+    auto second = Create(setup, 32, FftPlanning::kAutomatic);
+    ASSERT_NE(second, nullptr);
+    EXPECT_EQ(FftHistoryPlansAhead(*second), large && cores) << capacity;
+    EXPECT_EQ(RunHistory(*second, capacity, 4), sums) << capacity;
+  }
 }
 
 // The background start of a fresh process (GroupedHistory calls it before the weights):
