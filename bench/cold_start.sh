@@ -18,6 +18,12 @@
 #   bench/cold_start.sh BUILD_DIR [RUNS] [extra `frode solve` flags...]
 #   CALLGRIND=1 bench/cold_start.sh BUILD_DIR [RUNS] [flags...]
 #   BASELINE=OTHER_BUILD_DIR bench/cold_start.sh BUILD_DIR [RUNS] [flags...]
+#   MAIN_THREAD=1 bench/cold_start.sh BUILD_DIR [RUNS] [flags...]
+#
+# MAIN_THREAD=1 also reports the CPU time of each solve process's main thread (an
+# LD_PRELOAD shim, bench/main_thread_cpu.c, compiled with cc into a temporary folder): the
+# fft history plans on other threads, so on a free second core the main thread's CPU is
+# the process's critical path, and unlike wall time it can be measured under load.
 #
 # BASELINE interleaves the runs of another build's frode (e.g. main's) with this one's, run
 # by run, so that both see the same load: the before/after comparison on a shared machine.
@@ -45,18 +51,25 @@ if [[ -n "${BASELINE:-}" ]]; then
   binaries+=("$BASELINE/cli/frode")
   echo "baseline: $BASELINE/cli/frode, its runs interleaved with these"
 fi
+shim_dir=""
+if [[ "${MAIN_THREAD:-0}" == 1 ]]; then
+  shim_dir=$(mktemp -d)
+  trap 'rm -rf "$shim_dir"' EXIT
+  cc -O2 -shared -fPIC "$(dirname "$0")/main_thread_cpu.c" -o "$shim_dir/main_thread_cpu.so"
+fi
 echo "load before: $(uptime)"
-python3 - "$runs" "${#binaries[@]}" "${binaries[@]}" "$@" <<'EOF_PY'
-import json, resource, statistics, subprocess, sys, time
+SHIM_DIR="$shim_dir" python3 - "$runs" "${#binaries[@]}" "${binaries[@]}" "$@" <<'EOF_PY'
+import json, os, resource, statistics, subprocess, sys, time
 
 runs, count = int(sys.argv[1]), int(sys.argv[2])
 binaries, extra = sys.argv[3:3 + count], sys.argv[3 + count:]
 
-def run(command):
+shim = os.environ["SHIM_DIR"]
+def run(command, env=None):
     """Wall and CPU seconds of one child process, and its stdout."""
     before = resource.getrusage(resource.RUSAGE_CHILDREN)
     start = time.perf_counter()
-    out = subprocess.run(command, check=True, stdout=subprocess.PIPE).stdout
+    out = subprocess.run(command, check=True, stdout=subprocess.PIPE, env=env).stdout
     wall = time.perf_counter() - start
     after = resource.getrusage(resource.RUSAGE_CHILDREN)
     cpu = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
@@ -65,13 +78,23 @@ def run(command):
 # Alternating the binaries run by run gives each the same share of the machine's load.
 start_only = {b: [] for b in binaries}
 solves = {b: [] for b in binaries}
+main_thread = {b: [] for b in binaries}
 for _ in range(runs):
     for frode in binaries:
         start_only[frode].append(run([frode, "--version"])[:2])
+        env = None
+        if shim:
+            record = os.path.join(shim, "main_thread.txt")
+            env = dict(os.environ, LD_PRELOAD=os.path.join(shim, "main_thread_cpu.so"),
+                       FRODE_MAIN_THREAD_OUT=record)
         wall, cpu, out = run([frode, "solve", "--problem", "relaxation", "--alpha", "0.5",
                               "--scheme", "abm", "--history", "fft", "--h", "2^-16",
-                              "--json"] + extra)
+                              "--json"] + extra, env)
         solves[frode].append((json.loads(out)["stats"]["seconds"], wall, cpu))
+        if shim:
+            with open(record) as f:
+                main_thread[frode].append(float(f.read().split()[0]))
+            os.remove(record)
 
 med = lambda rows, i: statistics.median(r[i] for r in rows)
 for frode in binaries:
@@ -80,6 +103,9 @@ for frode in binaries:
     print(f"  solve (stats.seconds, wall)   median {1e3 * med(s, 0):7.1f} ms")
     print(f"  frode solve process           median {1e3 * med(s, 1):7.1f} ms wall, "
           f"{1e3 * med(s, 2):6.1f} ms CPU")
+    if main_thread[frode]:
+        print(f"  frode solve main thread       median "
+              f"{statistics.median(main_thread[frode]):6.1f} ms CPU")
     print(f"  frode --version (start only)  median {1e3 * med(v, 0):7.1f} ms wall, "
           f"{1e3 * med(v, 1):6.1f} ms CPU")
 EOF_PY

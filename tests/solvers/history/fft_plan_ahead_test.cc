@@ -9,6 +9,7 @@
 #include <random>
 #include <string>
 #include <thread>
+#include <tuple>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -42,9 +43,9 @@ class Fingerprint {
 constexpr std::uint64_t kRelaxation65536Fingerprint = 0xfddf3abc6ec7e68full;
 constexpr std::uint64_t kRandomHistoryFingerprint = 0xbf52d16fc9b86588ull;
 
+// Two kernels of weights uniform in [-1, 1], drawn from `rng`.
 HistorySetup RandomSetup(int dimension, std::size_t capacity, const Mesh* mesh,
-                         unsigned seed) {
-  std::mt19937 rng(seed);
+                         std::mt19937& rng) {
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   HistorySetup setup;
   setup.dimension = dimension;
@@ -56,6 +57,12 @@ HistorySetup RandomSetup(int dimension, std::size_t capacity, const Mesh* mesh,
     for (double& w : k.lag) w = u(rng);
   }
   return setup;
+}
+
+HistorySetup RandomSetup(int dimension, std::size_t capacity, const Mesh* mesh,
+                         unsigned seed) {
+  std::mt19937 rng(seed);
+  return RandomSetup(dimension, capacity, mesh, rng);
 }
 
 std::unique_ptr<HistoryConvolution> Create(const HistorySetup& setup, std::size_t base_block,
@@ -70,9 +77,9 @@ std::unique_ptr<HistoryConvolution> Create(const HistorySetup& setup, std::size_
   return history;
 }
 
-// Every sum of both kernels at every step, fed the values of `seed`, as a fingerprint.
-std::uint64_t RunHistory(HistoryConvolution& history, std::size_t capacity, unsigned seed) {
-  std::mt19937 rng(seed);
+// Every sum of both kernels at every step, fed values uniform in [-1, 1] from `rng`, as a
+// fingerprint.
+std::uint64_t RunHistory(HistoryConvolution& history, std::size_t capacity, std::mt19937 rng) {
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   const int d = history.dimension();
   Eigen::VectorXd g(d), sum(d);
@@ -93,32 +100,14 @@ TEST(FftPlanAhead, SumsAreTheBitsRecordedBeforeThePlannerThreadExisted) {
   const Mesh mesh = Mesh::Uniform(0.0, 1.0, capacity);
   // The recorded run drew the weights and then the values from one generator.
   std::mt19937 rng(7);
-  std::uniform_real_distribution<double> u(-1.0, 1.0);
-  HistorySetup setup;
-  setup.dimension = 3;
-  setup.capacity = capacity;
-  setup.mesh = &mesh;
-  setup.kernels.resize(2);
-  for (HistoryKernel& k : setup.kernels) {
-    k.lag.resize(capacity + 1);
-    for (double& w : k.lag) w = u(rng);
-  }
+  const HistorySetup setup = RandomSetup(3, capacity, &mesh, rng);
   for (FftPlanning planning : {FftPlanning::kAhead, FftPlanning::kInConstructor}) {
     auto history = Create(setup, 4, planning);
     ASSERT_NE(history, nullptr);
     EXPECT_EQ(FftHistoryPlansAhead(*history), planning == FftPlanning::kAhead);
-    std::mt19937 values = rng;  // the state after the weights
-    Fingerprint f;
-    Eigen::VectorXd g(3), s(3);
-    for (std::size_t n = 0; n <= capacity; ++n) {
-      for (int k = 0; k < 2; ++k) {
-        history->Sum(k, s);
-        for (int i = 0; i < 3; ++i) f.Add(s[i]);
-      }
-      for (int i = 0; i < 3; ++i) g[i] = u(values);
-      history->Append(g);
-    }
-    EXPECT_EQ(f.value(), kRandomHistoryFingerprint) << "planning " << static_cast<int>(planning);
+    // The values continue the generator after the weights.
+    EXPECT_EQ(RunHistory(*history, capacity, rng), kRandomHistoryFingerprint)
+        << "planning " << static_cast<int>(planning);
   }
 }
 
@@ -126,8 +115,10 @@ TEST(FftPlanAhead, SumsAreBitIdenticalToPreparingInTheConstructor) {
   // (dimension, capacity, base block): scalar and vector, capacities that are and are not
   // powers of two, base blocks that give 2..12 FFT levels.
   for (const auto& [d, capacity, base_block] :
-       {std::tuple{1, std::size_t{4096}, std::size_t{32}}, std::tuple{1, std::size_t{3001}, std::size_t{1}},
-        std::tuple{5, std::size_t{1500}, std::size_t{8}}, std::tuple{2, std::size_t{65}, std::size_t{4}}}) {
+       {std::tuple{1, std::size_t{4096}, std::size_t{32}},
+        std::tuple{1, std::size_t{3001}, std::size_t{1}},
+        std::tuple{5, std::size_t{1500}, std::size_t{8}},
+        std::tuple{2, std::size_t{65}, std::size_t{4}}}) {
     const Mesh mesh = Mesh::Uniform(0.0, 1.0, capacity);
     const HistorySetup setup = RandomSetup(d, capacity, &mesh, 11);
     auto ahead = Create(setup, base_block, FftPlanning::kAhead);
@@ -135,7 +126,8 @@ TEST(FftPlanAhead, SumsAreBitIdenticalToPreparingInTheConstructor) {
     ASSERT_TRUE(ahead && now);
     EXPECT_TRUE(FftHistoryPlansAhead(*ahead));
     EXPECT_FALSE(FftHistoryPlansAhead(*now));
-    EXPECT_EQ(RunHistory(*ahead, capacity, 12), RunHistory(*now, capacity, 12))
+    EXPECT_EQ(RunHistory(*ahead, capacity, std::mt19937(12)),
+              RunHistory(*now, capacity, std::mt19937(12)))
         << "d " << d << " capacity " << capacity << " base block " << base_block;
     EXPECT_EQ(FftHistoryAllocatedBytes(*ahead), FftHistoryAllocatedBytes(*now));
   }
@@ -177,13 +169,13 @@ TEST(FftPlanAhead, AutomaticPlansAheadWhenAPlanIsMissingOrTheSpectraAreLarge) {
     auto first = Create(setup, 32, FftPlanning::kAutomatic);
     ASSERT_NE(first, nullptr);
     EXPECT_EQ(FftHistoryPlansAhead(*first), (missing || large) && cores) << capacity;
-    const std::uint64_t sums = RunHistory(*first, capacity, 4);  // uses every level
+    const std::uint64_t sums = RunHistory(*first, capacity, std::mt19937(4));  // uses every level
     for (std::size_t length = 64; length <= top; length *= 2)
       EXPECT_TRUE(fft::HasCachedRealFftPlan(length, fft::Placement::kInPlace)) << length;
     auto second = Create(setup, 32, FftPlanning::kAutomatic);
     ASSERT_NE(second, nullptr);
     EXPECT_EQ(FftHistoryPlansAhead(*second), large && cores) << capacity;
-    EXPECT_EQ(RunHistory(*second, capacity, 4), sums) << capacity;
+    EXPECT_EQ(RunHistory(*second, capacity, std::mt19937(4)), sums) << capacity;
   }
 }
 
@@ -198,12 +190,12 @@ TEST(FftPlanAhead, StartingThePlanningBeforeTheWeightsChangesNoSum) {
   StartFftHistoryPlanning(capacity);
   auto history = Create(setup, 32, FftPlanning::kAutomatic);
   ASSERT_NE(history, nullptr);
-  const std::uint64_t sums = RunHistory(*history, capacity, 14);
+  const std::uint64_t sums = RunHistory(*history, capacity, std::mt19937(14));
   for (std::size_t length = 64; length <= 32768; length *= 2)
     EXPECT_TRUE(fft::HasCachedRealFftPlan(length, fft::Placement::kInPlace)) << length;
   auto reference = Create(setup, 32, FftPlanning::kInConstructor);
   ASSERT_NE(reference, nullptr);
-  EXPECT_EQ(RunHistory(*reference, capacity, 14), sums);
+  EXPECT_EQ(RunHistory(*reference, capacity, std::mt19937(14)), sums);
   StartFftHistoryPlanning(capacity);  // everything cached: nothing to do
   StartFftHistoryPlanning(0);         // no transforms at all
 }
@@ -234,14 +226,14 @@ TEST(ThreadSafety, FftHistoriesPlanningAheadOnThreadsGiveTheSerialResult) {
   const HistorySetup setup = RandomSetup(2, capacity, &mesh, 8);
   auto serial = Create(setup, 16, FftPlanning::kInConstructor);
   ASSERT_NE(serial, nullptr);
-  const std::uint64_t expected = RunHistory(*serial, capacity, 9);
+  const std::uint64_t expected = RunHistory(*serial, capacity, std::mt19937(9));
   constexpr int kThreads = 4;
   std::vector<std::uint64_t> results(kThreads, 0);
   std::vector<std::thread> threads;
   for (int t = 0; t < kThreads; ++t) {
     threads.emplace_back([&, t] {
       auto history = Create(setup, 16, FftPlanning::kAhead);
-      if (history) results[t] = RunHistory(*history, capacity, 9);
+      if (history) results[t] = RunHistory(*history, capacity, std::mt19937(9));
     });
   }
   for (std::thread& thread : threads) thread.join();
