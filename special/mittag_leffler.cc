@@ -675,6 +675,34 @@ struct MittagLefflerEvaluator::Impl {
   // Sums the series; returns false if it does not converge or cancels too much.
   bool Series(Complex z, Complex* value, double* error) {
     const double az = Modulus(z);
+    SeriesSum sum;
+    if (!(z.imag() == 0.0 && SumRealSeries(z.real(), az, &sum))) sum = SumComplexSeries(z, az);
+    if (sum.terms >= static_cast<std::size_t>(kMaxSeriesTerms) - 1) return false;
+    *value = sum.value;
+    // Each term carries a relative rounding of a few eps (Gamma function, powers, the
+    // additions); the sum inherits that in absolute terms of the sum of |terms|.
+    *error = 4.0 * kEps * sum.abs_sum;
+    return true;
+  }
+
+  struct SeriesSum {
+    Complex value;
+    double abs_sum = 0.0;   // sum of |Re term| + |Im term|
+    std::size_t terms = 0;  // the index the sum stopped at
+  };
+
+  // Stop once the terms are negligible and past the hump of (gamma)_k / Gamma: true after
+  // the second such term in a row.
+  bool SeriesStops(std::size_t k, double abs_term, double abs_sum_now, int* small_in_a_row) const {
+    const double x = alpha * k + beta;
+    if (abs_term <= 0.25 * kEps * abs_sum_now && x > 1.0 && k > gamma) {
+      return ++*small_in_a_row >= 2;
+    }
+    *small_in_a_row = 0;
+    return false;
+  }
+
+  SeriesSum SumComplexSeries(Complex z, double az) {
     Complex sum = 0.0, power = 1.0;
     double abs_sum = 0.0;
     int small_in_a_row = 0;
@@ -685,25 +713,43 @@ struct MittagLefflerEvaluator::Impl {
       sum += term;
       const double abs_term = std::abs(term.real()) + std::abs(term.imag());
       abs_sum += abs_term;
-      // Stop once the terms are negligible and past the hump of (gamma)_k / Gamma. On the
-      // real axis |sum| is |Re sum| without the hypot (hypot(x, 0) = |x| exactly, C11
+      // On the real axis |sum| is |Re sum| without the hypot (hypot(x, 0) = |x| exactly, C11
       // F.10.4.3): 41 % of the instructions of an exact solution on a grid (issue 21).
-      const double x = alpha * k + beta;
       const double abs_sum_now = sum.imag() == 0.0 ? std::abs(sum.real()) : Modulus(sum);
-      if (abs_term <= 0.25 * kEps * abs_sum_now && x > 1.0 && k > gamma) {
-        if (++small_in_a_row >= 2) break;
-      } else {
-        small_in_a_row = 0;
-      }
+      if (SeriesStops(k, abs_term, abs_sum_now, &small_in_a_row)) break;
       power *= z;
       // power == 0 exactly when |power| == 0, without the hypot per term.
       if (az > 0.0 && power == Complex(0.0, 0.0)) break;
     }
-    if (k >= static_cast<std::size_t>(kMaxSeriesTerms) - 1) return false;
-    *value = sum;
-    // Each term carries a relative rounding of a few eps (Gamma function, powers, the
-    // additions); the sum inherits that in absolute terms of the sum of |terms|.
-    *error = 4.0 * kEps * abs_sum;
+    return {sum, abs_sum, k};
+  }
+
+  // The same sum for real z in real arithmetic, term by term in the same order. While every
+  // term is finite the complex sum's imaginary parts are exact zeros (a power (p, +-0)
+  // times (x, +-0) is (px, +-0), with or without a fused multiply-add, and c (p, +-0) is
+  // (cp, +-0)), so its real parts are these operations, |Re term| + |Im term| is |cp| and
+  // |sum| is |Re sum|: the same bits at a third of the instructions (no complex products,
+  // no NaN recovery), the grid error of `frode solve` (issue 21). Where a term or the sum
+  // is not finite (an overflowing coefficient or power) it returns false and the complex
+  // sum decides, with its NaN imaginary parts, as before.
+  bool SumRealSeries(double z, double az, SeriesSum* out) {
+    double sum = 0.0, power = 1.0, abs_sum = 0.0;
+    int small_in_a_row = 0;
+    std::size_t k = 0;
+    for (;; ++k) {
+      if (k == series.values.size() && !NextSeriesCoefficient()) break;
+      const double term = series.values[k] * power;
+      sum += term;
+      const double abs_term = std::abs(term);
+      abs_sum += abs_term;
+      if (SeriesStops(k, abs_term, std::abs(sum), &small_in_a_row)) break;
+      power *= z;
+      if (az > 0.0 && power == 0.0) break;
+    }
+    // abs_sum is finite only if every term was (a power that overflowed after the last
+    // term was never used).
+    if (!std::isfinite(abs_sum) || !std::isfinite(sum)) return false;
+    *out = {Complex(sum, 0.0), abs_sum, k};
     return true;
   }
 
@@ -1470,6 +1516,24 @@ struct MittagLefflerEvaluator::Impl {
     return true;
   }
 
+  // Evaluate({z, 0}) for real z where the series decides it: 0 < |z| <= kSeriesRadius and
+  // the series accepted by its own estimate. Evaluate takes the same steps there (rational
+  // or not, the series first; UnrepresentablePoles decides nothing for |z| <= 1) and its
+  // later checks pass (an accepted series' estimate is below every threshold): status ok,
+  // method series, the same value. Without building a MittagLefflerResult and its message
+  // for each point of a time grid (issue 21). False where Evaluate has more to decide: the
+  // caller then evaluates in full (the series' coefficients stay cached, nothing else
+  // changed).
+  bool SeriesOnRealAxis(double z, double* out) {
+    if (!(z != 0.0 && std::abs(z) <= kSeriesRadius)) return false;  // NaN fails too
+    Complex value;
+    double error;
+    if (!Series({z, 0.0}, &value, &error) || !(error <= 1e-14 * Modulus(value))) return false;
+    if (!std::isfinite(value.real()) || !std::isfinite(error)) return false;
+    *out = value.real();
+    return true;
+  }
+
   static bool IsFinite(Complex v) { return std::isfinite(v.real()) && std::isfinite(v.imag()); }
 
   MittagLefflerResult Evaluate(Complex z) {
@@ -1671,18 +1735,33 @@ MittagLefflerResult MittagLefflerEvaluator::Evaluate(std::complex<double> z) {
   return WithStatusContract(impl_->Evaluate(z));
 }
 
-double MittagLefflerEvaluator::EvaluateReal(double z) { return Evaluate({z, 0.0}).value.real(); }
+MittagLefflerStatus MittagLefflerEvaluator::EvaluateRealWithStatus(double z, double* value) {
+  if (impl_ && impl_->SeriesOnRealAxis(z, value)) return MittagLefflerStatus::kOk;
+  const MittagLefflerResult r = Evaluate({z, 0.0});
+  *value = r.value.real();
+  return r.status;
+}
+
+double MittagLefflerEvaluator::EvaluateReal(double z) {
+  double value;
+  EvaluateRealWithStatus(z, &value);
+  return value;
+}
+
+MittagLefflerStatus MittagLefflerEvaluator::EvaluateMany(const double* z, std::size_t count,
+                                                         double* out) {
+  MittagLefflerStatus worst = MittagLefflerStatus::kOk;
+  for (std::size_t i = 0; i < count; ++i) {
+    const MittagLefflerStatus status = EvaluateRealWithStatus(z[i], &out[i]);
+    if (static_cast<int>(status) > static_cast<int>(worst)) worst = status;
+  }
+  return worst;
+}
 
 MittagLefflerStatus MittagLefflerEvaluator::EvaluateMany(const std::vector<double>& z,
                                                          std::vector<double>* out) {
   out->resize(z.size());
-  MittagLefflerStatus worst = MittagLefflerStatus::kOk;
-  for (std::size_t i = 0; i < z.size(); ++i) {
-    const MittagLefflerResult r = Evaluate({z[i], 0.0});
-    (*out)[i] = r.value.real();
-    if (static_cast<int>(r.status) > static_cast<int>(worst)) worst = r.status;
-  }
-  return worst;
+  return EvaluateMany(z.data(), z.size(), out->data());
 }
 
 std::size_t MittagLefflerEvaluator::NumCachedContours() const {
@@ -1735,7 +1814,8 @@ std::complex<double> MittagLeffler(double alpha, double beta, double gamma,
 }
 
 double MittagLeffler(double alpha, double beta, double z) {
-  return MittagLefflerWithStatus(alpha, beta, 1.0, {z, 0.0}).value.real();
+  return CachedMittagLefflerEvaluator(alpha, beta, 1.0, MittagLefflerAccuracy::kCertified)
+      .EvaluateReal(z);
 }
 
 MittagLefflerResult MittagLefflerDerivativeWithStatus(int k, double alpha, double beta,

@@ -156,9 +156,17 @@ class MittagLefflerEvaluator {
 
   MittagLefflerResult Evaluate(std::complex<double> z);
   // Real z (only meaningful as a real function for gamma = 1 or real results in
-  // general): the imaginary part of the complex evaluation is dropped.
+  // general): the imaginary part of the complex evaluation is dropped. The value of
+  // Evaluate({z, 0}) bit for bit; where the Taylor series decides it (0 < |z| <= 1, the
+  // series accepted by its own estimate) without building a MittagLefflerResult, at about
+  // a third of the cost (the series in real arithmetic, whose sums on the real axis are the
+  // complex ones' real parts, bit for bit).
   double EvaluateReal(double z);
-  // Convenience for a grid: out[i] = E(z[i]); returns the worst status seen.
+  // The same, with Evaluate's status (its message and estimate are not kept).
+  MittagLefflerStatus EvaluateRealWithStatus(double z, double* value);
+  // A grid: out[i] = EvaluateReal(z[i]) for i < count, in that order; returns the worst
+  // status seen.
+  MittagLefflerStatus EvaluateMany(const double* z, std::size_t count, double* out);
   MittagLefflerStatus EvaluateMany(const std::vector<double>& z, std::vector<double>* out);
 
   // Number of contours currently cached (for tests and benchmarks).

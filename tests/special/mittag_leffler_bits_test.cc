@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -38,6 +39,49 @@ std::uint64_t MittagLefflerGridBits() {
 // within the certified bound); a change that is meant to keep every bit must keep it.
 TEST(MittagLefflerBits, RealGridValuesAreTheSameBitsAsBefore) {
   EXPECT_EQ(MittagLefflerGridBits(), 0x38d6ed5967c10b5aull);
+}
+
+std::uint64_t Bits(double v) {
+  std::uint64_t bits;
+  std::memcpy(&bits, &v, sizeof bits);
+  return bits;
+}
+
+// The real-axis shortcut of the evaluator (EvaluateReal, EvaluateMany: the series in real
+// arithmetic, no result struct where the series decides) against the full complex
+// evaluation, value and status, at every z of grids through all methods: the series
+// (|z| <= 1, accepted or rejected by its estimate), the contour, the expansion, the
+// rational residue sums (alpha = 1, 2), the Prabhakar gamma and z = +-0.
+TEST(MittagLefflerBits, RealAxisPathIsTheFullEvaluationBitForBit) {
+  std::vector<double> z;
+  for (int i = -1000; i <= 250; ++i) z.push_back(i / 1000.0);  // the series' disc, fine
+  for (int i = -200; i <= 50; ++i) z.push_back(i / 4.0);
+  z.push_back(-0.0);
+  z.push_back(1e-300);
+  z.push_back(-1e-170);
+  int series_values = 0;
+  for (double alpha : {0.5, 0.9, 1.0, 1.5, 2.0, 2.5})
+    for (double beta : {1.0, alpha, -0.5})
+      for (double gamma : {1.0, 2.5}) {
+        MittagLefflerEvaluator full(alpha, beta, gamma), real(alpha, beta, gamma),
+            many(alpha, beta, gamma);
+        std::vector<double> many_values;
+        const MittagLefflerStatus worst = many.EvaluateMany(z, &many_values);
+        MittagLefflerStatus expected_worst = MittagLefflerStatus::kOk;
+        for (std::size_t i = 0; i < z.size(); ++i) {
+          const MittagLefflerResult r = full.Evaluate({z[i], 0.0});
+          double value;
+          const MittagLefflerStatus status = real.EvaluateRealWithStatus(z[i], &value);
+          ASSERT_EQ(Bits(value), Bits(r.value.real()))
+              << "E^" << gamma << "_{" << alpha << "," << beta << "}(" << z[i] << ")";
+          ASSERT_EQ(status, r.status) << z[i];
+          ASSERT_EQ(Bits(many_values[i]), Bits(r.value.real())) << z[i];
+          if (static_cast<int>(r.status) > static_cast<int>(expected_worst)) expected_worst = r.status;
+          series_values += r.method == MittagLefflerMethod::kSeries;
+        }
+        EXPECT_EQ(worst, expected_worst);
+      }
+  EXPECT_GT(series_values, 30000);  // the shortcut was taken, not only the full path
 }
 
 }  // namespace
