@@ -9,6 +9,7 @@
 #include "frode/cli/atomic_file.h"
 #include "frode/cli/command.h"
 #include "frode/cli/common.h"
+#include "frode/cli/grid_error.h"
 #include "frode/cli/plot.h"
 #include "frode/cli/problem_file_command.h"
 #include "frode/cli/progress.h"
@@ -50,6 +51,7 @@ struct SolveArgs {
   bool json = false;
   bool quiet = false;
   bool no_error_max = false;
+  bool serial_error_max = false;
   bool out_given = false;   // --out '' is refused, not taken as "no file"
   bool plot_given = false;
   ProblemFileArgs file;     // --problem-file, --param
@@ -166,6 +168,10 @@ int RunSolve(const SolveArgs& a) {
     progress.Update(n, total, detail);
   };
 
+  // The grid error's exact values, on a second thread while the solve runs (grid_error.h).
+  std::optional<GridError> grid_error;
+  if (!a.no_error_max && catalog->exact)
+    grid_error.emplace(*catalog, catalog->problem, options, !a.serial_error_max && !a.file.loaded);
   Solution solution;
   {
     ScopedActivity activity("solving '" + a.problem + "' (" +
@@ -194,16 +200,14 @@ int RunSolve(const SolveArgs& a) {
 
   // Error against the exact solution at the final point and, unless --no-error-max, over the
   // grid: one exact evaluation per point (a Mittag-Leffler function for relaxation, stiff and
-  // linear-system, ~0.4 us each: 0.4 s at 2^20 steps), which can rival a fast solve.
+  // heat, ~0.1 us each on the real-axis series), evaluated during the solve where a second
+  // core is free (grid_error.h).
   const std::size_t last = solution.t.size() - 1;
   const bool has_exact = static_cast<bool>(catalog->exact);  // a problem file may have none
   const double final_error =
       has_exact ? (solution.y.col(last) - catalog->exact(solution.t[last])).cwiseAbs().maxCoeff()
                 : std::numeric_limits<double>::quiet_NaN();
-  double max_error = final_error;
-  for (std::size_t n = 0; n < last && !a.no_error_max && has_exact; ++n)
-    max_error = std::max(
-        max_error, (solution.y.col(n) - catalog->exact(solution.t[n])).cwiseAbs().maxCoeff());
+  const double max_error = grid_error ? grid_error->Max(solution, final_error) : final_error;
 
   ScopedActivity writing("writing the results (" + std::to_string(solution.t.size()) + " points x " +
                          std::to_string(solution.y.rows()) + " components)");
@@ -345,7 +349,11 @@ CommandAction SetupSolve(CLI::App& app) {
   sub->add_flag("--quiet", args->quiet, "No progress output");
   sub->add_flag("--no-error-max", args->no_error_max,
                 "Skip error_max, the error over every grid point (one exact evaluation per "
-                "point: ~0.4 s at 2^20 steps for Mittag-Leffler solutions); error_final stays");
+                "point: ~0.1 s of CPU at 2^20 steps for Mittag-Leffler solutions, on a second "
+                "thread during the solve); error_final stays");
+  sub->add_flag("--serial-error-max", args->serial_error_max,
+                "Compute error_max after the solve on one thread instead of on a second thread "
+                "during it (the same values; for timing on a busy machine or a single core)");
   return [args, out, plot, sub] {
     args->out_given = out->count() > 0;
     args->plot_given = plot->count() > 0;

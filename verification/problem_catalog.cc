@@ -1,11 +1,75 @@
 #include "frode/verification/problem_catalog.h"
 
 #include <cmath>
+#include <memory>
 #include <sstream>
+#include <utility>
+#include <vector>
 
 #include "frode/special/mittag_leffler.h"
 
 namespace frode {
+namespace {
+
+// The argument lambda t^alpha of the Mittag-Leffler solutions, for `exact` and the grid
+// alike.
+double ScaledPower(double lambda, double alpha, double t) { return lambda * std::pow(t, alpha); }
+
+// E_{alpha,beta}(lambda t^alpha) for a few beta on pieces of a grid, one evaluator per beta
+// (each keeps its coefficients and contours for the whole grid): values(b, j) at t[j].
+// The free functions that `exact` calls use the same evaluator class from a thread's
+// cache, so the values are theirs, bit for bit.
+class MittagLefflerGrid {
+ public:
+  MittagLefflerGrid(double alpha, double lambda, const std::vector<double>& betas)
+      : alpha_(alpha), lambda_(lambda) {
+    for (double beta : betas) evaluators_.emplace_back(alpha, beta);
+  }
+  void Evaluate(const double* t, std::size_t count) {
+    z_.resize(count);
+    for (std::size_t j = 0; j < count; ++j) z_[j] = ScaledPower(lambda_, alpha_, t[j]);
+    values_.resize(static_cast<Eigen::Index>(evaluators_.size()), static_cast<Eigen::Index>(count));
+    for (std::size_t b = 0; b < evaluators_.size(); ++b) {
+      buffer_.resize(count);
+      evaluators_[b].EvaluateMany(z_.data(), count, buffer_.data());
+      for (std::size_t j = 0; j < count; ++j) values_(b, j) = buffer_[j];
+    }
+  }
+  double value(std::size_t b, std::size_t j) const { return values_(b, j); }
+
+ private:
+  double alpha_, lambda_;
+  std::vector<MittagLefflerEvaluator> evaluators_;
+  std::vector<double> z_, buffer_;
+  Eigen::MatrixXd values_;
+};
+
+// y(t) of the relaxation from e1 = E_alpha(z) and e2 = E_{alpha,2}(z), z = lambda t^alpha.
+struct RelaxationSolution {
+  double alpha, lambda, y0, dy0;
+  bool has_dy0;
+  double Value(double t, double e1, double e2) const {
+    double y = y0 * e1;
+    if (has_dy0) y += dy0 * t * e2;
+    return y;
+  }
+};
+
+// `exact` point by point, for closed forms and the matrix function (whose free functions
+// keep thread_local caches): thread-safe wherever `exact` is.
+std::function<ExactOnGrid()> PointByPoint(std::function<Eigen::VectorXd(double)> exact) {
+  return [exact = std::move(exact)]() -> ExactOnGrid {
+    return [exact](const double* t, std::size_t count, Eigen::Ref<Eigen::MatrixXd> values) {
+      for (std::size_t j = 0; j < count; ++j) values.col(static_cast<Eigen::Index>(j)) = exact(t[j]);
+    };
+  };
+}
+
+}  // namespace
+
+ExactOnGrid MakeExactOnGrid(const CatalogProblem& problem) {
+  return problem.exact_on_grid ? problem.exact_on_grid() : PointByPoint(problem.exact)();
+}
 
 CatalogProblem MakeRelaxation(double alpha, double lambda, double y0, double dy0, double T) {
   CatalogProblem c;
@@ -16,12 +80,24 @@ CatalogProblem MakeRelaxation(double alpha, double lambda, double y0, double dy0
   c.problem.dense_jacobian = [lambda](double, const Eigen::VectorXd&, Eigen::MatrixXd& jac) {
     jac(0, 0) = lambda;
   };
-  const bool has_dy0 = alpha > 1.0 && dy0 != 0.0;
-  c.exact = [alpha, lambda, y0, dy0, has_dy0](double t) {
-    const double z = lambda * std::pow(t, alpha);
-    double y = y0 * MittagLeffler(alpha, 1.0, z);
-    if (has_dy0) y += dy0 * t * MittagLeffler(alpha, 2.0, z);
-    return Eigen::VectorXd::Constant(1, y);
+  const RelaxationSolution solution{alpha, lambda, y0, dy0, alpha > 1.0 && dy0 != 0.0};
+  c.exact = [solution](double t) {
+    const double z = ScaledPower(solution.lambda, solution.alpha, t);
+    const double e1 = MittagLeffler(solution.alpha, 1.0, z);
+    const double e2 = solution.has_dy0 ? MittagLeffler(solution.alpha, 2.0, z) : 0.0;
+    return Eigen::VectorXd::Constant(1, solution.Value(t, e1, e2));
+  };
+  c.exact_on_grid = [solution]() -> ExactOnGrid {
+    std::vector<double> betas = {1.0};
+    if (solution.has_dy0) betas.push_back(2.0);
+    auto grid = std::make_shared<MittagLefflerGrid>(solution.alpha, solution.lambda, betas);
+    return [solution, grid](const double* t, std::size_t count, Eigen::Ref<Eigen::MatrixXd> values) {
+      grid->Evaluate(t, count);
+      for (std::size_t j = 0; j < count; ++j) {
+        const double e2 = solution.has_dy0 ? grid->value(1, j) : 0.0;
+        values(0, static_cast<Eigen::Index>(j)) = solution.Value(t[j], grid->value(0, j), e2);
+      }
+    };
   };
   c.regularity = Regularity::kSingular;
   std::ostringstream d;
@@ -201,7 +277,15 @@ CatalogProblem MakeHeat(double alpha, int nx, double T) {
   };
   const double lambda_h = HeatEigenvalue(nx);
   c.exact = [alpha, lambda_h, profile](double t) -> Eigen::VectorXd {
-    return MittagLeffler(alpha, 1.0, -lambda_h * std::pow(t, alpha)) * profile;
+    return MittagLeffler(alpha, 1.0, ScaledPower(-lambda_h, alpha, t)) * profile;
+  };
+  c.exact_on_grid = [alpha, lambda_h, profile]() -> ExactOnGrid {
+    auto grid = std::make_shared<MittagLefflerGrid>(alpha, -lambda_h, std::vector<double>{1.0});
+    return [profile, grid](const double* t, std::size_t count, Eigen::Ref<Eigen::MatrixXd> values) {
+      grid->Evaluate(t, count);
+      for (std::size_t j = 0; j < count; ++j)
+        values.col(static_cast<Eigen::Index>(j)) = grid->value(0, j) * profile;
+    };
   };
   c.regularity = Regularity::kSingular;
   std::ostringstream d;
@@ -253,8 +337,25 @@ std::vector<std::string> CatalogProblemNames() {
           "multi-order", "bagley-torvik", "linear-system", "heat"};
 }
 
+namespace {
+std::optional<CatalogProblem> MakeCatalogProblemByName(const std::string& name,
+                                                       const ProblemParameters& p,
+                                                       std::string* error);
+}  // namespace
+
 std::optional<CatalogProblem> MakeCatalogProblem(const std::string& name,
                                                  const ProblemParameters& p, std::string* error) {
+  std::optional<CatalogProblem> c = MakeCatalogProblemByName(name, p, error);
+  // Every catalog exact solution is a closed form or a Mittag-Leffler function of its own
+  // captured parameters: thread-safe, so the point-by-point grid is declared as such.
+  if (c && !c->exact_on_grid) c->exact_on_grid = PointByPoint(c->exact);
+  return c;
+}
+
+namespace {
+std::optional<CatalogProblem> MakeCatalogProblemByName(const std::string& name,
+                                                       const ProblemParameters& p,
+                                                       std::string* error) {
   auto fail = [&](const std::string& message) -> std::optional<CatalogProblem> {
     *error = message;
     return std::nullopt;
@@ -298,7 +399,7 @@ std::optional<CatalogProblem> MakeCatalogProblem(const std::string& name,
     if (!need_orders(1)) return fail("problem 'stiff' takes one order --alpha");
     ProblemParameters q = p;
     if (q.lambda == -1.0) q.lambda = -1e4;
-    auto c = MakeCatalogProblem("relaxation", q, error);
+    auto c = MakeCatalogProblemByName("relaxation", q, error);
     if (c) c->problem.name = "stiff";
     return c;
   }
@@ -329,5 +430,6 @@ std::optional<CatalogProblem> MakeCatalogProblem(const std::string& name,
   for (const auto& n : CatalogProblemNames()) names += (names.empty() ? "" : ", ") + n;
   return fail("unknown problem '" + name + "' (known: " + names + ")");
 }
+}  // namespace
 
 }  // namespace frode

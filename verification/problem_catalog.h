@@ -1,6 +1,7 @@
 #ifndef FRODE_VERIFICATION_PROBLEM_CATALOG_H_
 #define FRODE_VERIFICATION_PROBLEM_CATALOG_H_
 
+#include <cstddef>
 #include <functional>
 #include <optional>
 #include <string>
@@ -13,11 +14,31 @@
 
 namespace frode {
 
+// The exact solution on a time grid, walked in pieces in increasing t: column j of
+// `values` (dimension x count) becomes exact(t[j]) for j < count.
+using ExactOnGrid =
+    std::function<void(const double* t, std::size_t count, Eigen::Ref<Eigen::MatrixXd> values)>;
+
 // A problem with a known exact solution: the same objects drive the tests, `frode solve`
 // and `frode verify`.
 struct CatalogProblem {
   Problem problem;
   std::function<Eigen::VectorXd(double t)> exact;
+  // Makes an ExactOnGrid for `exact`, at a fraction of the cost per point for the
+  // Mittag-Leffler solutions (one evaluator per parameter set, the real-axis series, no
+  // VectorXd per point; the grid error of `frode solve`, issue 21). Its values are, bit
+  // for bit, those of `exact` evaluating the same times in the same order on a thread that
+  // has not evaluated these Mittag-Leffler functions before. (An evaluator's values depend
+  // on its history in one way only: after its first two certified fallbacks it tries the
+  // multiprecision series before the extended contour, docs/mittag-leffler.md, so near
+  // zeros of an oscillating E a value can differ in its last bits between a fresh
+  // evaluator and a used one.) Each function it makes keeps its own evaluators: use one
+  // per thread; any number may run at once, beside `exact`, on other threads (the
+  // catalog's exact solutions share no mutable state). Set for every problem
+  // MakeCatalogProblem makes (by MakeRelaxation and MakeHeat for theirs); empty elsewhere
+  // (problem files, whose exact solutions are not thread-safe): MakeExactOnGrid then
+  // falls back to `exact` point by point.
+  std::function<ExactOnGrid()> exact_on_grid;
   Regularity regularity = Regularity::kSmooth;
   std::string description;
 };
@@ -84,6 +105,10 @@ struct ProblemParameters {
   int nx = 100;                 // heat: interior grid points
   double scale = 1.0;           // linear-system: A is multiplied by this
 };
+
+// problem.exact_on_grid() where it is set, otherwise `exact` point by point (for the
+// calling thread only). Needs problem.exact.
+ExactOnGrid MakeExactOnGrid(const CatalogProblem& problem);
 
 // Names accepted by MakeCatalogProblem, in the order `frode solve --help` lists them.
 std::vector<std::string> CatalogProblemNames();

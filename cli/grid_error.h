@@ -1,0 +1,74 @@
+#ifndef FRODE_CLI_GRID_ERROR_H_
+#define FRODE_CLI_GRID_ERROR_H_
+
+// The grid error of `frode solve` (error_max): max over the grid of max_i |y_i(t_n) -
+// exact_i(t_n)|, one exact evaluation per point (a Mittag-Leffler function for relaxation,
+// stiff and heat, the matrix function for linear-system).
+//
+// The solve of a scalar problem runs on one core. For a mesh known before the solve
+// (uniform or graded, not adaptive) the exact half of the grid error does not need the
+// solution, so GridError evaluates it on a second thread while the solve runs and
+// compares afterwards: the wall time of the default `frode solve` loses most of the grid
+// error (issue 21), its CPU time does not. The values are the same bits as on one thread:
+// the worker and the serial pass walk the same grid in the same order with fresh
+// evaluators of the same kind (CatalogProblem::exact_on_grid): the last point first, then
+// t_0, t_1, ..., the order of the per-point loop before (an evaluator's history can
+// matter in the last bits, problem_catalog.h), and the reduction after the solve is the
+// serial one.
+
+#include <atomic>
+#include <cstddef>
+#include <future>
+#include <memory>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "frode/solvers/options.h"
+#include "frode/solvers/solution.h"
+#include "frode/verification/problem_catalog.h"
+
+namespace frode::cli {
+
+class GridError {
+ public:
+  // Exact values kept for the comparison after the solve: at most this many doubles
+  // (16 MiB); larger grids (heat with large nx) are evaluated after the solve, in pieces.
+  static constexpr std::size_t kMaxPrecomputedValues = std::size_t{1} << 21;
+
+  // Before the solve. With `threaded`, a second thread starts evaluating the exact
+  // solution on the mesh the solve will use, where that is safe and pays: the catalog's
+  // exact_on_grid is set (thread-safe), the mesh is not adaptive, the values fit in
+  // kMaxPrecomputedValues and the machine has at least two cores. Otherwise nothing
+  // happens until Max.
+  GridError(const CatalogProblem& catalog, const Problem& problem, const SolverOptions& options,
+            bool threaded);
+  // Stops the worker (at its next piece of the grid) and waits for it.
+  ~GridError();
+  GridError(const GridError&) = delete;
+  GridError& operator=(const GridError&) = delete;
+
+  // After the solve: `start` folded with std::max, in the order n = 0, 1, ..., with
+  // (y.col(n) - exact(t_n)).cwiseAbs().maxCoeff() for every n < solution.t.size() - 1
+  // (the last point is the caller's error_final). Uses the worker's values where
+  // solution.t is the planned mesh, bit for bit; otherwise (an adaptive mesh, a solve that
+  // stopped early) evaluates on the calling thread.
+  double Max(const Solution& solution, double start);
+
+  // Whether a worker was started (for the tests of the CLI's own code paths).
+  bool threaded() const { return worker_.valid(); }
+
+ private:
+  double MaxOnThisThread(const Solution& solution, std::size_t count, double start) const;
+
+  const CatalogProblem& catalog_;
+  std::vector<double> planned_t_;    // the mesh the worker evaluates, n < N
+  double t_last_ = 0.0;              // t_N, error_final's point
+  Eigen::MatrixXd planned_exact_;    // its exact values, column n at planned_t_[n]
+  std::atomic<std::size_t> needed_;  // columns the worker still has to reach
+  std::future<void> worker_;
+};
+
+}  // namespace frode::cli
+
+#endif  // FRODE_CLI_GRID_ERROR_H_
