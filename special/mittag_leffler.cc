@@ -676,7 +676,12 @@ struct MittagLefflerEvaluator::Impl {
   bool Series(Complex z, Complex* value, double* error) {
     const double az = Modulus(z);
     SeriesSum sum;
-    if (!(z.imag() == 0.0 && SumRealSeries(z.real(), az, &sum))) sum = SumComplexSeries(z, az);
+    if (z.imag() == 0.0) sum = SumSeries(z.real(), az);
+    // abs_sum is finite only if every term was (a power that overflowed after the last term
+    // was never used); otherwise the complex sum decides, with its NaN imaginary parts.
+    if (z.imag() != 0.0 || !std::isfinite(sum.abs_sum) || !std::isfinite(sum.value.real())) {
+      sum = SumSeries(z, az);
+    }
     if (sum.terms >= static_cast<std::size_t>(kMaxSeriesTerms) - 1) return false;
     *value = sum.value;
     // Each term carries a relative rounding of a few eps (Gamma function, powers, the
@@ -702,55 +707,39 @@ struct MittagLefflerEvaluator::Impl {
     return false;
   }
 
-  SeriesSum SumComplexSeries(Complex z, double az) {
-    Complex sum = 0.0, power = 1.0;
+  // |Re term| + |Im term| of a term, and |sum| for the stopping test: on the real axis
+  // |Re sum| without the hypot (hypot(x, 0) = |x| exactly, C11 F.10.4.3; 41 % of the
+  // instructions of an exact solution on a grid, issue 21).
+  static double OneNorm(double x) { return std::abs(x); }
+  static double OneNorm(Complex c) { return std::abs(c.real()) + std::abs(c.imag()); }
+  static double SumModulus(double x) { return std::abs(x); }
+  static double SumModulus(Complex c) { return c.imag() == 0.0 ? std::abs(c.real()) : Modulus(c); }
+
+  // The series in the arithmetic of T: Complex, or double for real z. While every term is
+  // finite the complex sum's imaginary parts on the real axis are exact zeros (a power
+  // (p, +-0) times (x, +-0) is (px, +-0), with or without a fused multiply-add, and
+  // c (p, +-0) is (cp, +-0)), so its real parts are the double sum's operations,
+  // |Re term| + |Im term| is |cp| and |sum| is |Re sum|: the same bits at about half the
+  // instructions (no complex products, no NaN recovery), the grid error of `frode solve`
+  // (issue 21). Series uses the double sum only where it stayed finite.
+  template <class T>
+  SeriesSum SumSeries(T z, double az) {
+    T sum = 0.0, power = 1.0;
     double abs_sum = 0.0;
     int small_in_a_row = 0;
     std::size_t k = 0;
     for (;; ++k) {
       if (k == series.values.size() && !NextSeriesCoefficient()) break;
-      const Complex term = series.values[k] * power;
+      const T term = series.values[k] * power;
       sum += term;
-      const double abs_term = std::abs(term.real()) + std::abs(term.imag());
+      const double abs_term = OneNorm(term);
       abs_sum += abs_term;
-      // On the real axis |sum| is |Re sum| without the hypot (hypot(x, 0) = |x| exactly, C11
-      // F.10.4.3): 41 % of the instructions of an exact solution on a grid (issue 21).
-      const double abs_sum_now = sum.imag() == 0.0 ? std::abs(sum.real()) : Modulus(sum);
-      if (SeriesStops(k, abs_term, abs_sum_now, &small_in_a_row)) break;
+      if (SeriesStops(k, abs_term, SumModulus(sum), &small_in_a_row)) break;
       power *= z;
       // power == 0 exactly when |power| == 0, without the hypot per term.
-      if (az > 0.0 && power == Complex(0.0, 0.0)) break;
+      if (az > 0.0 && power == T(0.0)) break;
     }
-    return {sum, abs_sum, k};
-  }
-
-  // The same sum for real z in real arithmetic, term by term in the same order. While every
-  // term is finite the complex sum's imaginary parts are exact zeros (a power (p, +-0)
-  // times (x, +-0) is (px, +-0), with or without a fused multiply-add, and c (p, +-0) is
-  // (cp, +-0)), so its real parts are these operations, |Re term| + |Im term| is |cp| and
-  // |sum| is |Re sum|: the same bits at a third of the instructions (no complex products,
-  // no NaN recovery), the grid error of `frode solve` (issue 21). Where a term or the sum
-  // is not finite (an overflowing coefficient or power) it returns false and the complex
-  // sum decides, with its NaN imaginary parts, as before.
-  bool SumRealSeries(double z, double az, SeriesSum* out) {
-    double sum = 0.0, power = 1.0, abs_sum = 0.0;
-    int small_in_a_row = 0;
-    std::size_t k = 0;
-    for (;; ++k) {
-      if (k == series.values.size() && !NextSeriesCoefficient()) break;
-      const double term = series.values[k] * power;
-      sum += term;
-      const double abs_term = std::abs(term);
-      abs_sum += abs_term;
-      if (SeriesStops(k, abs_term, std::abs(sum), &small_in_a_row)) break;
-      power *= z;
-      if (az > 0.0 && power == 0.0) break;
-    }
-    // abs_sum is finite only if every term was (a power that overflowed after the last
-    // term was never used).
-    if (!std::isfinite(abs_sum) || !std::isfinite(sum)) return false;
-    *out = {Complex(sum, 0.0), abs_sum, k};
-    return true;
+    return {Complex(sum), abs_sum, k};
   }
 
   // ---- Asymptotic expansion --------------------------------------------------------
