@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstring>
+#include <system_error>
 #include <thread>
 
 #include "frode/solvers/mesh.h"
@@ -59,15 +60,19 @@ GridError::GridError(const CatalogProblem& catalog, const Problem& problem,
   planned_t_.pop_back();  // the last point is error_final's, evaluated by the caller
   planned_exact_.resize(static_cast<Eigen::Index>(d), static_cast<Eigen::Index>(planned_t_.size()));
   needed_ = planned_t_.size();
-  worker_ = std::async(std::launch::async, [this, grid = catalog.exact_on_grid()] {
-    FirstTheLastPoint(grid, t_last_, planned_exact_.rows());
-    const std::size_t piece = PieceColumns(planned_exact_.rows());
-    for (std::size_t begin = 0; begin < needed_.load(std::memory_order_relaxed); begin += piece) {
-      const std::size_t count = std::min(piece, planned_t_.size() - begin);
-      grid(planned_t_.data() + begin, count,
-           planned_exact_.middleCols(static_cast<Eigen::Index>(begin), static_cast<Eigen::Index>(count)));
-    }
-  });
+  try {
+    worker_ = std::async(std::launch::async, [this, grid = catalog.exact_on_grid()] {
+      FirstTheLastPoint(grid, t_last_, planned_exact_.rows());
+      const std::size_t piece = PieceColumns(planned_exact_.rows());
+      for (std::size_t begin = 0; begin < needed_.load(std::memory_order_relaxed); begin += piece) {
+        const std::size_t count = std::min(piece, planned_t_.size() - begin);
+        grid(planned_t_.data() + begin, count,
+             planned_exact_.middleCols(static_cast<Eigen::Index>(begin), static_cast<Eigen::Index>(count)));
+      }
+    });
+  } catch (const std::system_error&) {
+    // No thread to be had (resource limits): Max evaluates after the solve, as on one core.
+  }
 }
 
 GridError::~GridError() {
