@@ -1,6 +1,7 @@
 #include "frode/cli/grid_error.h"
 
 #include <algorithm>
+#include <cstdlib>
 #include <cstring>
 #include <system_error>
 #include <thread>
@@ -45,12 +46,24 @@ void FirstTheLastPoint(const ExactOnGrid& grid, double t_last, Eigen::Index dime
   grid(&t_last, 1, dropped);
 }
 
+// A second thread pays only where a core is free: on a saturated machine it takes its time
+// from the solve (measured at load 10 on 2 cores: the default process 7 ms slower in wall
+// time than the serial pass, the solve's own stats.seconds 15 ms slower). The 1-minute load
+// average below the number of cores says a core is free on average (a quiet machine
+// running one benchmark process after another stays near 1 on 2 cores).
+bool CoreLooksFree(unsigned cores) {
+  double load[1];
+  return getloadavg(load, 1) != 1 || load[0] < static_cast<double>(cores);
+}
+
 }  // namespace
 
 GridError::GridError(const CatalogProblem& catalog, const Problem& problem,
-                     const SolverOptions& options, bool threaded)
+                     const SolverOptions& options, GridErrorThread thread)
     : catalog_(catalog), needed_(0) {
-  if (!threaded || !catalog.exact_on_grid || std::thread::hardware_concurrency() < 2) return;
+  const unsigned cores = std::thread::hardware_concurrency();
+  if (thread == GridErrorThread::kOff || !catalog.exact_on_grid || cores < 2) return;
+  if (thread == GridErrorThread::kAuto && !CoreLooksFree(cores)) return;
   const auto d = static_cast<std::size_t>(problem.dimension());
   const std::size_t steps = NumSteps(problem, options);
   if (d == 0 || steps == 0 || steps > kMaxPrecomputedValues / d) return;

@@ -30,19 +30,28 @@
 
 namespace frode::cli {
 
+// Whether the exact values are evaluated on a second thread during the solve
+// (`frode solve --error-max-thread`).
+enum class GridErrorThread {
+  kAuto,  // where it pays: two cores and a 1-minute load average below their number
+  kOn,    // wherever it is safe, whatever the load (the tests of the threaded path)
+  kOff,   // after the solve, on the calling thread
+};
+
 class GridError {
  public:
   // Exact values kept for the comparison after the solve: at most this many doubles
   // (16 MiB); larger grids (heat with large nx) are evaluated after the solve, in pieces.
   static constexpr std::size_t kMaxPrecomputedValues = std::size_t{1} << 21;
 
-  // Before the solve. With `threaded`, a second thread starts evaluating the exact
-  // solution on the mesh the solve will use, where that is safe and pays: the catalog's
+  // Before the solve. Unless `thread` is kOff, a second thread starts evaluating the exact
+  // solution on the mesh the solve will use, where that is safe: the catalog's
   // exact_on_grid is set (thread-safe), the mesh is not adaptive, the values fit in
-  // kMaxPrecomputedValues and the machine has at least two cores. Otherwise nothing
-  // happens until Max.
+  // kMaxPrecomputedValues and the machine has at least two cores; with kAuto also only
+  // where it pays, a 1-minute load average below the number of cores (on a saturated
+  // machine the thread takes its time from the solve). Otherwise nothing happens until Max.
   GridError(const CatalogProblem& catalog, const Problem& problem, const SolverOptions& options,
-            bool threaded);
+            GridErrorThread thread);
   // Stops the worker (at its next piece of the grid) and waits for it.
   ~GridError();
   GridError(const GridError&) = delete;

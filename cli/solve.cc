@@ -51,7 +51,7 @@ struct SolveArgs {
   bool json = false;
   bool quiet = false;
   bool no_error_max = false;
-  bool serial_error_max = false;
+  std::string error_max_thread = "auto";
   bool out_given = false;   // --out '' is refused, not taken as "no file"
   bool plot_given = false;
   ProblemFileArgs file;     // --problem-file, --param
@@ -170,8 +170,12 @@ int RunSolve(const SolveArgs& a) {
 
   // The grid error's exact values, on a second thread while the solve runs (grid_error.h).
   std::optional<GridError> grid_error;
-  if (!a.no_error_max && catalog->exact)
-    grid_error.emplace(*catalog, catalog->problem, options, !a.serial_error_max && !a.file.loaded);
+  if (!a.no_error_max && catalog->exact) {
+    const GridErrorThread thread = a.file.loaded || a.error_max_thread == "off" ? GridErrorThread::kOff
+                                   : a.error_max_thread == "on"                  ? GridErrorThread::kOn
+                                                                                 : GridErrorThread::kAuto;
+    grid_error.emplace(*catalog, catalog->problem, options, thread);
+  }
   Solution solution;
   {
     ScopedActivity activity("solving '" + a.problem + "' (" +
@@ -351,9 +355,12 @@ CommandAction SetupSolve(CLI::App& app) {
                 "Skip error_max, the error over every grid point (one exact evaluation per "
                 "point: ~0.1 s of CPU at 2^20 steps for Mittag-Leffler solutions, on a second "
                 "thread during the solve); error_final stays");
-  sub->add_flag("--serial-error-max", args->serial_error_max,
-                "Compute error_max after the solve on one thread instead of on a second thread "
-                "during it (the same values; for timing on a busy machine or a single core)");
+  sub->add_option("--error-max-thread", args->error_max_thread,
+                  "Evaluate error_max's exact values on a second thread during the solve: auto "
+                  "(where two cores and a load average below their number say one is free), on "
+                  "(wherever safe), off (after the solve); the same values in every mode")
+      ->check(CLI::IsMember({"auto", "on", "off"}))
+      ->default_str("auto");
   return [args, out, plot, sub] {
     args->out_given = out->count() > 0;
     args->plot_given = plot->count() > 0;

@@ -1,5 +1,6 @@
-// error_max of `frode solve`, computed on a second thread during the solve (the default on
-// two cores) or after it (--serial-error-max): the same double, bit for bit, and the
+// error_max of `frode solve`, computed on a second thread during the solve
+// (--error-max-thread on, or auto on two free cores) or after it (off): the same double, bit
+// for bit, and the
 // largest entry of the --out CSV's error columns, which `exact` writes point by point
 // (cli/grid_error.h, issue 21).
 #include <cstdlib>
@@ -52,26 +53,33 @@ TEST(GridErrorCli, ThreadedAndSerialErrorMaxAreTheCsvMaximumBitForBit) {
   const auto dir = ScratchDir("grid-error");
   for (const std::string& c : cases) {
     const std::string csv = (dir / "out.csv").string();
-    const auto threaded = RunFrode("solve " + c + " --json --quiet --out " + csv);
+    const auto threaded = RunFrode("solve " + c + " --json --quiet --error-max-thread on --out " + csv);
     ASSERT_EQ(threaded.exit_code, 0) << c << "\n" << threaded.err;
     const double from_csv = MaxCsvError(ReadFile(csv));
-    const auto serial = RunFrode("solve " + c + " --json --quiet --serial-error-max");
+    const auto serial = RunFrode("solve " + c + " --json --quiet --error-max-thread off");
+    const auto automatic = RunFrode("solve " + c + " --json --quiet");
+    ASSERT_EQ(automatic.exit_code, 0) << c << "\n" << automatic.err;
     ASSERT_EQ(serial.exit_code, 0) << c << "\n" << serial.err;
     const double threaded_max = nlohmann::json::parse(threaded.out)["error_max"].get<double>();
     const double serial_max = nlohmann::json::parse(serial.out)["error_max"].get<double>();
     EXPECT_EQ(threaded_max, serial_max) << c;
+    EXPECT_EQ(nlohmann::json::parse(automatic.out)["error_max"].get<double>(), serial_max) << c;
     EXPECT_EQ(threaded_max, from_csv) << c;
     EXPECT_GT(threaded_max, 0.0) << c;
   }
 }
 
-// The flag is documented in --help, and --no-error-max still skips the grid error with it.
-TEST(GridErrorCli, SerialFlagIsDocumentedAndKeepsNoErrorMax) {
+// The flag is documented in --help, a bad mode is refused naming it, and --no-error-max
+// still skips the grid error with it.
+TEST(GridErrorCli, ThreadFlagIsDocumentedCheckedAndKeepsNoErrorMax) {
   const auto help = RunFrode("solve --help");
-  EXPECT_NE(help.out.find("--serial-error-max"), std::string::npos);
+  EXPECT_NE(help.out.find("--error-max-thread"), std::string::npos);
+  const auto bad = RunFrode("solve --problem relaxation --h 2^-8 --error-max-thread sometimes");
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("--error-max-thread"), std::string::npos) << bad.err;
   const auto r = RunFrode(
       "solve --problem relaxation --alpha 0.5 --h 2^-8 --json --quiet --no-error-max "
-      "--serial-error-max");
+      "--error-max-thread on");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_FALSE(nlohmann::json::parse(r.out).contains("error_max"));
 }
