@@ -727,36 +727,71 @@ struct MittagLefflerEvaluator::Impl {
   // Sums the series; returns false if it does not converge or cancels too much.
   bool Series(Complex z, Complex* value, double* error) {
     const double az = Modulus(z);
-    Complex sum = 0.0, power = 1.0;
+    SeriesSum sum;
+    if (z.imag() == 0.0) sum = SumSeries(z.real(), az);
+    // abs_sum is finite only if every term was (a power that overflowed after the last term
+    // was never used); otherwise the complex sum decides, with its NaN imaginary parts.
+    if (z.imag() != 0.0 || !std::isfinite(sum.abs_sum) || !std::isfinite(sum.value.real())) {
+      sum = SumSeries(z, az);
+    }
+    if (sum.terms >= static_cast<std::size_t>(kMaxSeriesTerms) - 1) return false;
+    *value = sum.value;
+    // Each term carries a relative rounding of a few eps (Gamma function, powers, the
+    // additions); the sum inherits that in absolute terms of the sum of |terms|.
+    *error = 4.0 * kEps * sum.abs_sum;
+    return true;
+  }
+
+  struct SeriesSum {
+    Complex value;
+    double abs_sum = 0.0;   // sum of |Re term| + |Im term|
+    std::size_t terms = 0;  // the index the sum stopped at
+  };
+
+  // Stop once the terms are negligible and past the hump of (gamma)_k / Gamma: true after
+  // the second such term in a row.
+  bool SeriesStops(std::size_t k, double abs_term, double abs_sum_now, int* small_in_a_row) const {
+    const double x = alpha * k + beta;
+    if (abs_term <= 0.25 * kEps * abs_sum_now && x > 1.0 && k > gamma) {
+      return ++*small_in_a_row >= 2;
+    }
+    *small_in_a_row = 0;
+    return false;
+  }
+
+  // |Re term| + |Im term| of a term, and |sum| for the stopping test: on the real axis
+  // |Re sum| without the hypot (hypot(x, 0) = |x| exactly, C11 F.10.4.3; 41 % of the
+  // instructions of an exact solution on a grid, issue 21).
+  static double OneNorm(double x) { return std::abs(x); }
+  static double OneNorm(Complex c) { return std::abs(c.real()) + std::abs(c.imag()); }
+  static double SumModulus(double x) { return std::abs(x); }
+  static double SumModulus(Complex c) { return c.imag() == 0.0 ? std::abs(c.real()) : Modulus(c); }
+
+  // The series in the arithmetic of T: Complex, or double for real z. While every term is
+  // finite the complex sum's imaginary parts on the real axis are exact zeros (a power
+  // (p, +-0) times (x, +-0) is (px, +-0), with or without a fused multiply-add, and
+  // c (p, +-0) is (cp, +-0)), so its real parts are the double sum's operations,
+  // |Re term| + |Im term| is |cp| and |sum| is |Re sum|: the same bits at about half the
+  // instructions (no complex products, no NaN recovery), the grid error of `frode solve`
+  // (issue 21). Series uses the double sum only where it stayed finite.
+  template <class T>
+  SeriesSum SumSeries(T z, double az) {
+    T sum = 0.0, power = 1.0;
     double abs_sum = 0.0;
     int small_in_a_row = 0;
     std::size_t k = 0;
     for (;; ++k) {
       if (k == series.values.size() && !NextSeriesCoefficient()) break;
-      const Complex term = series.values[k] * power;
+      const T term = series.values[k] * power;
       sum += term;
-      const double abs_term = std::abs(term.real()) + std::abs(term.imag());
+      const double abs_term = OneNorm(term);
       abs_sum += abs_term;
-      // Stop once the terms are negligible and past the hump of (gamma)_k / Gamma. On the
-      // real axis |sum| is |Re sum| without the hypot (hypot(x, 0) = |x| exactly, C11
-      // F.10.4.3): 41 % of the instructions of an exact solution on a grid (issue 21).
-      const double x = alpha * k + beta;
-      const double abs_sum_now = sum.imag() == 0.0 ? std::abs(sum.real()) : Modulus(sum);
-      if (abs_term <= 0.25 * kEps * abs_sum_now && x > 1.0 && k > gamma) {
-        if (++small_in_a_row >= 2) break;
-      } else {
-        small_in_a_row = 0;
-      }
+      if (SeriesStops(k, abs_term, SumModulus(sum), &small_in_a_row)) break;
       power *= z;
       // power == 0 exactly when |power| == 0, without the hypot per term.
-      if (az > 0.0 && power == Complex(0.0, 0.0)) break;
+      if (az > 0.0 && power == T(0.0)) break;
     }
-    if (k >= static_cast<std::size_t>(kMaxSeriesTerms) - 1) return false;
-    *value = sum;
-    // Each term carries a relative rounding of a few eps (Gamma function, powers, the
-    // additions); the sum inherits that in absolute terms of the sum of |terms|.
-    *error = 4.0 * kEps * abs_sum;
-    return true;
+    return {Complex(sum), abs_sum, k};
   }
 
   // ---- Asymptotic expansion --------------------------------------------------------
@@ -1503,6 +1538,24 @@ struct MittagLefflerEvaluator::Impl {
     return true;
   }
 
+  // Evaluate({z, 0}) for real z where the series decides it: 0 < |z| <= kSeriesRadius and
+  // the series accepted by its own estimate. Evaluate takes the same steps there (rational
+  // or not, the series first; UnrepresentablePoles decides nothing for |z| <= 1) and its
+  // later checks pass (an accepted series' estimate is below every threshold): status ok,
+  // method series, the same value. Without building a MittagLefflerResult and its message
+  // for each point of a time grid (issue 21). False where Evaluate has more to decide: the
+  // caller then evaluates in full (the series' coefficients stay cached, nothing else
+  // changed).
+  bool SeriesOnRealAxis(double z, double* out) {
+    if (!(z != 0.0 && std::abs(z) <= kSeriesRadius)) return false;  // NaN fails too
+    Complex value;
+    double error;
+    if (!Series({z, 0.0}, &value, &error) || !(error <= 1e-14 * Modulus(value))) return false;
+    if (!std::isfinite(value.real()) || !std::isfinite(error)) return false;
+    *out = value.real();
+    return true;
+  }
+
   static bool IsFinite(Complex v) { return std::isfinite(v.real()) && std::isfinite(v.imag()); }
 
   MittagLefflerResult Evaluate(Complex z) {
@@ -1704,18 +1757,33 @@ MittagLefflerResult MittagLefflerEvaluator::Evaluate(std::complex<double> z) {
   return WithStatusContract(impl_->Evaluate(z));
 }
 
-double MittagLefflerEvaluator::EvaluateReal(double z) { return Evaluate({z, 0.0}).value.real(); }
+MittagLefflerStatus MittagLefflerEvaluator::EvaluateRealWithStatus(double z, double* value) {
+  if (impl_ && impl_->SeriesOnRealAxis(z, value)) return MittagLefflerStatus::kOk;
+  const MittagLefflerResult r = Evaluate({z, 0.0});
+  *value = r.value.real();
+  return r.status;
+}
+
+double MittagLefflerEvaluator::EvaluateReal(double z) {
+  double value;
+  EvaluateRealWithStatus(z, &value);
+  return value;
+}
+
+MittagLefflerStatus MittagLefflerEvaluator::EvaluateMany(const double* z, std::size_t count,
+                                                         double* out) {
+  MittagLefflerStatus worst = MittagLefflerStatus::kOk;
+  for (std::size_t i = 0; i < count; ++i) {
+    const MittagLefflerStatus status = EvaluateRealWithStatus(z[i], &out[i]);
+    if (static_cast<int>(status) > static_cast<int>(worst)) worst = status;
+  }
+  return worst;
+}
 
 MittagLefflerStatus MittagLefflerEvaluator::EvaluateMany(const std::vector<double>& z,
                                                          std::vector<double>* out) {
   out->resize(z.size());
-  MittagLefflerStatus worst = MittagLefflerStatus::kOk;
-  for (std::size_t i = 0; i < z.size(); ++i) {
-    const MittagLefflerResult r = Evaluate({z[i], 0.0});
-    (*out)[i] = r.value.real();
-    if (static_cast<int>(r.status) > static_cast<int>(worst)) worst = r.status;
-  }
-  return worst;
+  return EvaluateMany(z.data(), z.size(), out->data());
 }
 
 std::size_t MittagLefflerEvaluator::NumCachedContours() const {
@@ -1768,7 +1836,8 @@ std::complex<double> MittagLeffler(double alpha, double beta, double gamma,
 }
 
 double MittagLeffler(double alpha, double beta, double z) {
-  return MittagLefflerWithStatus(alpha, beta, 1.0, {z, 0.0}).value.real();
+  return CachedMittagLefflerEvaluator(alpha, beta, 1.0, MittagLefflerAccuracy::kCertified)
+      .EvaluateReal(z);
 }
 
 MittagLefflerResult MittagLefflerDerivativeWithStatus(int k, double alpha, double beta,
