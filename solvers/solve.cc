@@ -297,6 +297,7 @@ Solution SolveUnguarded(const Problem& problem, const SolverOptions& user_option
                                          : Mesh::Graded(problem.t0, problem.T, num_steps,
                                                         options.mesh_grading);
     solution.y.resize(d, static_cast<Eigen::Index>(num_steps + 1));
+    AdviseHugePages(solution.y.data(), sizeof(double) * static_cast<std::size_t>(solution.y.size()));
     solution.t.reserve(num_steps + 1);
   } catch (const std::bad_alloc&) {
     return Refuse(SolverStatus::kInsufficientMemory,
