@@ -50,6 +50,7 @@ struct SolveArgs {
   bool json = false;
   bool quiet = false;
   bool no_error_max = false;
+  std::size_t output_every = 1;  // --output-every
   bool out_given = false;   // --out '' is refused, not taken as "no file"
   bool plot_given = false;
   ProblemFileArgs file;     // --problem-file, --param
@@ -136,6 +137,7 @@ int RunSolve(const SolveArgs& a) {
   options.soe_tolerance = a.soe_tolerance;
   options.step_size = *h;
   options.corrector_iterations = a.corrector_iterations;
+  options.output_every = a.output_every;
   options.mesh_grading = a.grading;
   if (a.adaptive.adaptive && a.grading != 1.0)
     return Fail(cmd, "--grading is not used with --adaptive, which builds its own mesh", kExitUsage);
@@ -240,6 +242,7 @@ int RunSolve(const SolveArgs& a) {
     j["history_used"] = ToString(solution.history);
     if (options.adaptive) j["mesh"] = AdaptiveSummary(options, solution);
     else j["h"] = (catalog->problem.T - catalog->problem.t0) / static_cast<double>(NumSteps(catalog->problem, options));
+    j["output_every"] = a.output_every;  // error_max is over the kept points
     j["error_final"] = final_error;
     if (!a.no_error_max) j["error_max"] = max_error;
     std::cout << j.dump(2) << "\n";
@@ -341,6 +344,12 @@ CommandAction SetupSolve(CLI::App& app) {
       ->check(NonEmpty());
   AddProblemFileOptions(sub, &args->file);
   AddAdaptiveFlags(sub, &args->adaptive);
+  sub->add_option("--output-every", args->output_every,
+                  "Keep every K-th step and the last (SolverOptions::output_every): --out, "
+                  "--json and error_max hold only those points, and a fixed-mesh solve stores "
+                  "only them (d x N/K doubles instead of d x N)")
+      ->check(CLI::Range(std::size_t{1}, std::numeric_limits<std::size_t>::max()))
+      ->capture_default_str();
   sub->add_flag("--json", args->json, "Print a JSON summary on stdout");
   sub->add_flag("--quiet", args->quiet, "No progress output");
   sub->add_flag("--no-error-max", args->no_error_max,

@@ -119,8 +119,13 @@ struct SolverOptions {
   bool stability_probe = true;
 
   // Keep only every k-th step in the Solution (t_0, t_k, t_2k, ... and always t_N), k >= 1.
-  // The observer still sees every step. The solve's working storage is not reduced: the
-  // schemes read earlier values while stepping, and the thinning happens at the end.
+  // A solve that fails or is stopped keeps the kept points and its last computed step.
+  // The observer still sees every step. On a fixed mesh (uniform, graded or given) the
+  // storage of y shrinks with k: d x (N/k + 4) doubles instead of d x (N + 1), which is also
+  // the time of first touching them (heat with 10^4 components and 2^12 steps stores
+  // 328 MB at k = 1; docs/performance.md); the schemes read only y_0 and y_{n-1}
+  // (step_values.h) and the history keeps what it needs itself. Adaptive solves keep every
+  // point while stepping (their error estimates look back two steps) and thin at the end.
   std::size_t output_every = 1;
   // Optional: sees every accepted step and may stop the solve.
   ObserverCallback observer;

@@ -15,6 +15,7 @@
 #include "frode/solvers/rhs_evaluator.h"
 #include "frode/solvers/scheme_type.h"
 #include "frode/solvers/status.h"
+#include "frode/solvers/step_values.h"
 
 namespace frode {
 
@@ -48,8 +49,8 @@ struct SchemeContext {
   RhsEvaluator* rhs = nullptr;       // the only way to call f and its Jacobians
   SolverStats* stats = nullptr;
   NonlinearSolver* nonlinear = nullptr;  // set for implicit schemes only
-  // Columns 0..n-1 hold the values computed so far when Step(n) is called.
-  const Eigen::MatrixXd* values = nullptr;
+  // The values computed so far: y_0 and y_{n-1} when Step(n) is called (step_values.h).
+  const StepValues* values = nullptr;
 };
 
 // One discretisation of the Caputo problem. A scheme builds y_n from the history sums

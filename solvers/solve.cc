@@ -123,6 +123,79 @@ void Thin(Solution& solution, std::size_t every) {
   KeepPoints(solution, kept);
 }
 
+// Where the computed steps go. Every point in Solution::y (output_every = 1, and adaptive
+// solves, thinned at the end), or, with output_every = k > 1 on a fixed mesh, only the
+// kept points (every k-th and the last) in Solution::y while the steps are computed into a
+// two-column scratch that also serves the scheme's y_{n-1}: d x (N/k + 4) doubles instead
+// of d x (N + 1), and none of the page work of the dropped columns.
+class StepStore {
+ public:
+  StepStore(Solution* solution, std::size_t every, bool strided)
+      : solution_(*solution), every_(strided ? every : 1),
+        values_(every_ > 1 ? StepValues(&solution->y, &recent_) : StepValues(&solution->y)) {}
+
+  // Room for steps 0..num_steps of d components, y_0 from the initial conditions.
+  void Allocate(const Problem& problem, std::size_t num_steps, double t0) {
+    const int d = problem.dimension();
+    num_steps_ = num_steps;
+    const std::size_t points =
+        every_ == 1 ? num_steps + 1 : num_steps / every_ + 1 + (num_steps % every_ != 0);
+    solution_.y.resize(d, static_cast<Eigen::Index>(points));
+    AdviseHugePages(solution_.y.data(), sizeof(double) * static_cast<std::size_t>(solution_.y.size()));
+    solution_.t.reserve(points + 1);
+    if (every_ > 1) recent_.resize(d, 2);
+    for (int i = 0; i < d; ++i) solution_.y(i, 0) = problem.initial_conditions[i][0];
+    solution_.t.push_back(t0);
+  }
+
+  // Where step n is computed.
+  Eigen::Ref<Eigen::VectorXd> Slot(std::size_t n) {
+    return every_ == 1 ? solution_.y.col(static_cast<Eigen::Index>(n))
+                       : recent_.col(static_cast<Eigen::Index>(n % 2));
+  }
+  // y_n of the newest accepted step (or of step n computed into Slot(n)).
+  Eigen::Ref<const Eigen::VectorXd> Value(std::size_t n) const {
+    if (n == 0 || every_ == 1) return solution_.y.col(static_cast<Eigen::Index>(n));
+    return recent_.col(static_cast<Eigen::Index>(n % 2));
+  }
+  // Step n, computed into Slot(n), is accepted at time t.
+  void Accept(std::size_t n, double t) {
+    values_.set_newest(n);
+    newest_ = n;
+    if (every_ == 1) {
+      solution_.t.push_back(t);
+      return;
+    }
+    newest_time_ = t;
+    if (n % every_ == 0 || n == num_steps_) KeepNewest();
+  }
+  // The last accepted step.
+  std::size_t newest() const { return newest_; }
+  // Ends the solve: the newest accepted step is kept even off the stride (a failed or
+  // stopped solve keeps what it computed), the storage trimmed to the points kept.
+  void Finish() {
+    if (every_ > 1 && kept_step_ != newest_) KeepNewest();
+    KeepPoints(solution_, solution_.t.size());
+  }
+  const StepValues* values() const { return &values_; }
+
+ private:
+  void KeepNewest() {
+    solution_.y.col(static_cast<Eigen::Index>(solution_.t.size())) = Value(newest_);
+    solution_.t.push_back(newest_time_);
+    kept_step_ = newest_;
+  }
+
+  Solution& solution_;
+  const std::size_t every_;
+  Eigen::MatrixXd recent_;  // strided: column n % 2 holds y_n
+  StepValues values_;
+  std::size_t num_steps_ = 0;
+  std::size_t newest_ = 0;
+  double newest_time_ = 0.0;
+  std::size_t kept_step_ = 0;  // strided: the step in the last kept column
+};
+
 }  // namespace
 
 std::size_t NumSteps(const Problem& problem, const SolverOptions& options) {
@@ -290,30 +363,28 @@ Solution SolveUnguarded(const Problem& problem, const SolverOptions& user_option
   SolverStats& stats = solution.stats;
   const int d = problem.dimension();
   Mesh mesh;
+  // Adaptive solves keep every point while stepping (their error estimates look back two
+  // steps) and are thinned at the end.
+  StepStore store(&solution, options.output_every, !options.adaptive);
   try {
     mesh = options.adaptive              ? Mesh::Growing(problem.t0, problem.T, num_steps)
            : !options.mesh.empty()       ? Mesh::FromPoints(options.mesh)
            : options.mesh_grading == 1.0 ? Mesh::Uniform(problem.t0, problem.T, num_steps)
                                          : Mesh::Graded(problem.t0, problem.T, num_steps,
                                                         options.mesh_grading);
-    solution.y.resize(d, static_cast<Eigen::Index>(num_steps + 1));
-    AdviseHugePages(solution.y.data(), sizeof(double) * static_cast<std::size_t>(solution.y.size()));
-    solution.t.reserve(num_steps + 1);
+    store.Allocate(problem, num_steps, mesh.t(0));
   } catch (const std::bad_alloc&) {
     return Refuse(SolverStatus::kInsufficientMemory,
                   "allocating the solution storage failed (" + std::to_string(num_steps) +
                       " steps x " + std::to_string(d) + " components)");
   }
-  // y_0 from the initial conditions.
-  for (int i = 0; i < d; ++i) solution.y(i, 0) = problem.initial_conditions[i][0];
-  solution.t.push_back(mesh.t(0));
 
   auto finish = [&](SolverStatus status, std::string message) {
     solution.status = status;
     solution.message = std::move(message);
-    KeepPoints(solution, solution.t.size());
-    stats.steps = solution.t.size() - 1;
-    Thin(solution, options.output_every);
+    store.Finish();
+    stats.steps = store.newest();
+    if (options.adaptive) Thin(solution, options.output_every);
     stats.seconds_total =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     return std::move(solution);
@@ -323,8 +394,7 @@ Solution SolveUnguarded(const Problem& problem, const SolverOptions& user_option
     msg << "step " << n << " (t = " << mesh.t(n) << "): " << outcome.message;
     // An explicit scheme outside its stability region grows geometrically until f or the
     // result overflows: say so, since the cause is the step size, not the problem.
-    const double last = solution.y.col(static_cast<Eigen::Index>(solution.t.size() - 1))
-                            .cwiseAbs().maxCoeff();
+    const double last = store.Value(store.newest()).cwiseAbs().maxCoeff();
     if (!scheme.IsImplicit() &&
         (outcome.status == SolverStatus::kNonFiniteSolution ||
          (outcome.status == SolverStatus::kNonFiniteRhs && last > kBlowUpMagnitude)))
@@ -382,7 +452,7 @@ Solution SolveUnguarded(const Problem& problem, const SolverOptions& user_option
   context.rhs = &rhs;
   context.stats = &stats;
   context.nonlinear = nonlinear.get();
-  context.values = &solution.y;
+  context.values = store.values();
 
   outcome = guarded("allocating the scheme's history and weights",
                     [&] { return scheme.Initialize(context); });
@@ -394,7 +464,7 @@ Solution SolveUnguarded(const Problem& problem, const SolverOptions& user_option
     ObserverAction action = ObserverAction::kContinue;
     const StepOutcome seen = guarded("calling the observer", [&] {
       GuardCallback("the observer", mesh.t(n), [&] {
-        action = options.observer(n, mesh.t(n), solution.y.col(static_cast<Eigen::Index>(n)));
+        action = options.observer(n, mesh.t(n), store.Value(n));
       });
       return StepOutcome{};
     });
@@ -414,7 +484,7 @@ Solution SolveUnguarded(const Problem& problem, const SolverOptions& user_option
   // Step n has been computed into column n: check it, keep it, show it to the observer
   // and report progress; a Solution when that ends the solve.
   auto record = [&](std::size_t n, bool last) -> std::optional<Solution> {
-    auto y_n = solution.y.col(static_cast<Eigen::Index>(n));
+    const auto y_n = store.Value(n);
     if (!y_n.allFinite())
       return step_failure(n, {SolverStatus::kNonFiniteSolution, "the computed solution is not finite"});
     if (instability_bound && y_n.cwiseAbs().maxCoeff() > *instability_bound) {
@@ -425,7 +495,7 @@ Solution SolveUnguarded(const Problem& problem, const SolverOptions& user_option
              "implicit scheme that damps the mode";
       return step_failure(n, {SolverStatus::kUnstable, msg.str()});
     }
-    solution.t.push_back(mesh.t(n));
+    store.Accept(n, mesh.t(n));
     if (auto stopped = observe(n)) return std::move(*stopped);
     if (options.progress) {
       const auto now = std::chrono::steady_clock::now();
@@ -470,7 +540,7 @@ Solution SolveUnguarded(const Problem& problem, const SolverOptions& user_option
   }
 
   for (std::size_t n = 1; n <= num_steps; ++n) {
-    auto y_n = solution.y.col(static_cast<Eigen::Index>(n));
+    Eigen::Ref<Eigen::VectorXd> y_n = store.Slot(n);
     outcome = guarded("stepping", [&] { return scheme.Step(n, y_n); });
     if (!outcome.ok()) return step_failure(n, outcome);
     if (auto ended = record(n, n == num_steps)) return std::move(*ended);

@@ -97,8 +97,11 @@ double EstimateBytes(const Problem& problem, const SolverOptions& options, const
                      std::size_t num_steps, const NewtonJacobianPlan& plan) {
   const double points = static_cast<double>(num_steps) + 1.0;
   const double d = problem.dimension();
-  // t and y of the solution, plus the mesh.
-  const double solution = sizeof(double) * points * (d + 2.0);
+  // t and y of the solution, plus the mesh; with output_every = k > 1 on a fixed mesh y
+  // keeps N/k + 2 points and two scratch columns (solve.cc's StepStore).
+  const double every = static_cast<double>(std::max<std::size_t>(1, options.output_every));
+  const double kept = options.adaptive || every == 1.0 ? points : std::floor(num_steps / every) + 4.0;
+  const double solution = sizeof(double) * (points * 2.0 + kept * d);
   const double newton = NewtonBytes(plan, d);
   // Guard against size_t overflow inside the scheme's estimate.
   if (points * (d + 4.0) * 8.0 > 1e18) return points * (d + 4.0) * 8.0 + newton;

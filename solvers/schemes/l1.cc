@@ -111,7 +111,7 @@ class L1Scheme final : public Scheme {
     const StepOutcome outcome = Compute(n);
     if (!outcome.ok()) return outcome;
     y_n = y_;
-    estimator_.Estimate(*context_.mesh, n, *context_.values, y_, error_estimate);
+    estimator_.Estimate(*context_.mesh, n, context_.values->all(), y_, error_estimate);
     return {};
   }
   // The history holds the increments of steps 1 .. N - 1 (the last one is never summed);
