@@ -86,6 +86,12 @@ class ProductIntegrationScheme final : public Scheme {
     }
 
     if (IsImplicit()) implicit_.Initialize(context);
+    // With one initial value per component (every alpha_i <= 1) the Taylor term is y_0 at
+    // every t: kept once instead of re-evaluated per step and component (10^4 for heat).
+    constant_taylor_ = std::all_of(problem.initial_conditions.begin(),
+                                   problem.initial_conditions.end(),
+                                   [](const Eigen::VectorXd& ic) { return ic.size() == 1; });
+    if (constant_taylor_) problem.InitialTaylorPolynomial(context.mesh->t(0), taylor_);
     const Eigen::VectorXd y0 = context.values->col(0);
     if (!context.rhs->Evaluate(context.mesh->t(0), y0, f_))
       return NonFiniteRhsOutcome(context.mesh->t(0), y0, f_, "initial evaluation f(t0, y0)");
@@ -127,7 +133,11 @@ class ProductIntegrationScheme final : public Scheme {
   StepOutcome Compute(std::size_t n) {
     const double t = context_.mesh->t(n);
     const Problem& problem = *context_.problem;
-    problem.InitialTaylorPolynomial(t, c_);
+    if (constant_taylor_) {
+      c_ = taylor_;
+    } else {
+      problem.InitialTaylorPolynomial(t, c_);
+    }
     f_history_.Sum(0, sum_);
     const Eigen::VectorXd* mu = &f_history_.LocalWeight(0);
     if (terms_.empty()) {
@@ -189,6 +199,8 @@ class ProductIntegrationScheme final : public Scheme {
   LocalErrorEstimator estimator_;
   Eigen::VectorXd leading_, scale_, scaled_mu_, term_values_, term_sum_;
   Eigen::VectorXd f_, y_, c_, sum_;
+  bool constant_taylor_ = false;
+  Eigen::VectorXd taylor_;  // the Taylor term when constant_taylor_
 };
 
 }  // namespace
