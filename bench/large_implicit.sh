@@ -3,7 +3,9 @@
 # and CPU seconds, so that a loaded machine can still be read), with the machine load:
 #   1. heat, nx = 10^4, N = 2^12, pi2-implicit + fft, Newton + KLU (`frode solve`), with
 #      frode's own Newton loop (--nonlinear newton, the default) and with KINSOL
-#      (--nonlinear kinsol, the reference: the same binary in the same minutes);
+#      (--nonlinear kinsol, the reference: the same binary in the same minutes), and with
+#      frode's loop keeping every 64th point (--output-every 64: y of 68 points stored
+#      instead of 4097, 315 MB less to touch; the default keeps every point);
 #   2. the 2D reaction-diffusion example D^0.7 u = Laplace(u) - u^3, 100 x 100, L1,
 #      h = 0.01, T = 1 (examples/reaction_diffusion.cc, built in-tree as
 #      bench/reaction_diffusion_example).
@@ -47,15 +49,17 @@ echo
 echo "| case | run | wall s | CPU s |"
 echo "|---|---|---|---|"
 for ((i = 1; i <= repetitions; ++i)); do
-  for nonlinear in newton kinsol; do
-    echo "| heat nx=1e4, 2^12, pi2-implicit + fft, $nonlinear | $i | $(timed "$frode" solve \
+  for variant in newton kinsol "newton --output-every 64"; do
+    # shellcheck disable=SC2086  # the variant is the solver and optional flags
+    echo "| heat nx=1e4, 2^12, pi2-implicit + fft, $variant | $i | $(timed "$frode" solve \
       --problem heat --nx 10000 --alpha 0.5 --scheme pi2-implicit --history fft --h 2^-12 \
-      --jacobian sparse --nonlinear "$nonlinear" --json --quiet) |"
+      --jacobian sparse --nonlinear $variant --json --quiet) |"
     python3 - "$tmp/out" <<'PY'
 import json, sys
 d = json.load(open(sys.argv[1]))
 s = d["stats"]
 print(f"<!-- heat: status {d['status']}, error at T {d['error_final']:.3g}, "
+      f"error_max over the kept points (output_every {d.get('output_every', 1)}) {d['error_max']:.3g}, "
       f"{s['newton_iterations']} Newton iterations, {s['rhs_evals']} f evaluations, "
       f"{s['jacobian_evals']} Jacobians, history {s['seconds_history']:.2f} s -->")
 PY
