@@ -182,6 +182,7 @@ class ModifiedNewtonSolver final : public NonlinearSolver {
   Eigen::VectorXd correction_;
   Eigen::VectorXd scale_;
   Eigen::VectorXd guess_;
+  double matrix_row_sum_max_ = 0.0;  // ||M||_inf of the matrix formed last
 
   // The kept matrix: valid for last_system_ while have_matrix_, formed
   // steps_since_jacobian_ steps ago at weights_at_jacobian_.
@@ -281,6 +282,12 @@ bool ModifiedNewtonSolver::RefreshMatrix(NonlinearSystem& system, const Eigen::V
   }
   if (const Eigen::VectorXd* weights = system.NewtonMatrixWeights())
     weights_at_jacobian_ = *weights;
+  // max_i sum_j |M_ij|, for ResidualAccepted's quick rejection.
+  scale_.setZero();
+  for (int j = 0; j < d; ++j)
+    for (int k = matrix_.outerIndexPtr()[j]; k < matrix_.outerIndexPtr()[j + 1]; ++k)
+      scale_[matrix_.innerIndexPtr()[k]] += std::abs(matrix_.valuePtr()[k]);
+  matrix_row_sum_max_ = scale_.maxCoeff();
   // A refresh that finds the values KLU factored: M does not depend on y (a linear f).
   matrix_constant_ = klu_.Holds(matrix_);
   if (matrix_constant_) return true;
@@ -318,6 +325,12 @@ bool ModifiedNewtonSolver::ResidualAccepted(const Eigen::VectorXd& y) {
   at_floor_ = false;
   floor_ = residual_.lpNorm<Eigen::Infinity>();
   if (floor_ <= tolerance) return true;
+  // (|M| |y|)_i <= ||M||_inf ||y||_inf: a largest |F_i| above that roundoff bound fails the
+  // componentwise test below for sure, so it is decided without forming |M| |y| (the
+  // common case at a step's first residual, 10^4 entries for heat).
+  // The factor covers the rounding of both sides, so the decision is the full test's.
+  if (floor_ > 1.0001 * kRoundoffUnit * matrix_row_sum_max_ * y.lpNorm<Eigen::Infinity>())
+    return false;
   RoundoffScale(y);
   for (int i = 0; i < dimension_; ++i)
     if (std::abs(residual_[i]) > std::max(tolerance, kRoundoffUnit * scale_[i])) return false;
