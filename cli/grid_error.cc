@@ -63,6 +63,9 @@ GridError::GridError(const CatalogProblem& catalog, const Problem& problem,
     : catalog_(catalog), needed_(0) {
   const unsigned cores = std::thread::hardware_concurrency();
   if (thread == GridErrorThread::kOff || !catalog.exact_on_grid || cores < 2) return;
+  // With output_every > 1 the solution keeps every k-th point only: the planned grid would
+  // never match it, so the kept points are evaluated after the solve.
+  if (options.output_every > 1) return;
   if (thread == GridErrorThread::kAuto && !CoreLooksFree(cores)) return;
   const auto d = static_cast<std::size_t>(problem.dimension());
   const std::size_t steps = NumSteps(problem, options);
