@@ -15,7 +15,9 @@
 #   fuzz  clang, in the asan stage's tree (ASan + UBSan + coverage): every fuzz/<name>_fuzzer.cc
 #         (target <name>_fuzzer, binary <build>/fuzz/<name>_fuzzer, seed corpus
 #         fuzz/corpus/<name>/) runs FRODE_FUZZ_SECONDS (45) from a copy of its corpus,
-#         with libFuzzer's seed FRODE_FUZZ_SEED (1): the same mutations on every CI run, so
+#         one harness per core side by side (each is a single process on one core, so two
+#         cores run two for the same seconds each), with libFuzzer's seed FRODE_FUZZ_SEED
+#         (1): the same mutations on every CI run, so
 #         a red run is reproducible and a green one is not luck. Exploratory runs that look
 #         further: FRODE_FUZZ_SEED=0 (a random seed) and a longer FRODE_FUZZ_SECONDS.
 #
@@ -98,21 +100,52 @@ stage_fuzz() {
   local targets=()
   for f in "${harnesses[@]}"; do targets+=("${f}_fuzzer"); done
   cmake --build "$dir" -j "$jobs" --target "${targets[@]}"
-  local name work
-  for name in "${harnesses[@]}"; do
-    # A copy, so that what the run adds does not land in the repository's seed corpus.
-    work="$dir/corpus-run/$name"
-    rm -rf "$work" && mkdir -p "$work"
-    if [ -d "$here/fuzz/corpus/$name" ]; then cp -r "$here/fuzz/corpus/$name/." "$work/"; fi
-    echo "sanitize: fuzz: $name for ${fuzz_seconds} s, seed $fuzz_seed, from $(find "$work" -type f | wc -l) seeds"
-    # A crash, leak, timeout (60 s per input: a hang, not a slow certified value, which
-    # takes up to ~15 s under ASan) or escaped exception ends the run non-zero, with the
-    # input saved under artifacts/.
-    mkdir -p "$dir/artifacts"
-    "$dir/fuzz/${name}_fuzzer" -seed="$fuzz_seed" -max_total_time="$fuzz_seconds" -timeout=60 -rss_limit_mb=2048 \
-      -print_final_stats=1 -artifact_prefix="$dir/artifacts/${name}-" "$work"
-
+  # The harnesses run $jobs at a time, each on its own core for its full FRODE_FUZZ_SECONDS
+  # (a harness is one single-threaded process: run one after the other, the second core
+  # idled for the whole stage). Each run's output goes to its own log, printed when its
+  # wave ends, so the logs do not interleave.
+  mkdir -p "$dir/artifacts" "$dir/fuzz-logs"
+  local wave=() failed=0
+  for f in "${harnesses[@]}"; do
+    wave+=("$f")
+    if [ ${#wave[@]} -ge "$jobs" ]; then fuzz_wave "$dir" "${wave[@]}" || failed=1; wave=(); fi
   done
+  if [ ${#wave[@]} -gt 0 ]; then fuzz_wave "$dir" "${wave[@]}" || failed=1; fi
+  return $failed
+}
+
+fuzz_one() {  # fuzz_one <build dir> <harness name>: one harness, output on stdout
+  local dir="$1" name="$2" work
+  # A copy, so that what the run adds does not land in the repository's seed corpus.
+  work="$dir/corpus-run/$name"
+  rm -rf "$work" && mkdir -p "$work"
+  if [ -d "$here/fuzz/corpus/$name" ]; then cp -r "$here/fuzz/corpus/$name/." "$work/"; fi
+  echo "sanitize: fuzz: $name for ${fuzz_seconds} s, seed $fuzz_seed, from $(find "$work" -type f | wc -l) seeds"
+  # A crash, leak, timeout (60 s per input: a hang, not a slow certified value, which
+  # takes up to ~15 s under ASan) or escaped exception ends the run non-zero, with the
+  # input saved under artifacts/.
+  "$dir/fuzz/${name}_fuzzer" -seed="$fuzz_seed" -max_total_time="$fuzz_seconds" -timeout=60 -rss_limit_mb=2048 \
+    -print_final_stats=1 -artifact_prefix="$dir/artifacts/${name}-" "$work"
+}
+
+fuzz_wave() {  # fuzz_wave <build dir> <harness name>...: the harnesses side by side
+  local dir="$1"; shift
+  local name pids=() failed=0 i=0
+  for name in "$@"; do
+    fuzz_one "$dir" "$name" > "$dir/fuzz-logs/$name.log" 2>&1 &
+    pids+=($!)
+  done
+  for name in "$@"; do
+    local rc=0
+    wait "${pids[$i]}" || rc=$?
+    i=$((i + 1))
+    cat "$dir/fuzz-logs/$name.log"
+    if [ $rc -ne 0 ]; then
+      echo "sanitize: fuzz: $name FAILED (exit $rc); the input is under $dir/artifacts/"
+      failed=1
+    fi
+  done
+  return $failed
 }
 
 summary=()
