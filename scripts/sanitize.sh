@@ -9,7 +9,8 @@
 #         -DFRODE_BUILD_FUZZERS=ON, so its libraries also carry libFuzzer's coverage
 #         instrumentation and the fuzz stage links its harnesses against them instead of
 #         compiling the libraries a second time (about 4 of the fuzz stage's 8 minutes).
-#   tsan  clang, -DFRODE_SANITIZE=thread: the threaded paths (FRODE_TSAN_TESTS): parallel
+#   tsan  clang, -DFRODE_SANITIZE=thread, the binary frode_tsan_tests (the four test files
+#         that hold them): the threaded paths (FRODE_TSAN_TESTS): parallel
 #         solves with every scheme and history, the automobile robustness grid and loops on
 #         threads, the tuner's parallel scenarios.
 #   fuzz  clang, in the asan stage's tree (ASan + UBSan + coverage): every fuzz/<name>_fuzzer.cc
@@ -80,8 +81,31 @@ stage_asan() {
 stage_tsan() {
   local dir="$root/tsan"
   configure "$dir" -DFRODE_SANITIZE=thread
-  cmake --build "$dir" -j "$jobs" --target frode_solvers_tests frode_models_tests frode_tuning_tests
+  # frode_tsan_tests: only the test files that hold these tests (tests/CMakeLists.txt).
+  cmake --build "$dir" -j "$jobs" --target frode_tsan_tests
+  tsan_check_patterns "$dir"
   ctest --test-dir "$dir" --output-on-failure -j "$jobs" --timeout 1800 -R "$tsan_tests"
+}
+
+# Every alternative of FRODE_TSAN_TESTS must name at least one test of frode_tsan_tests: a
+# threaded test whose file is not in that binary would otherwise drop out of the stage
+# unnoticed. (A pattern not of the form ^(a|b|...)$ is checked as a whole.)
+tsan_check_patterns() {
+  local dir="$1" inner alt patterns=() patterns_checked=()
+  if [[ "$tsan_tests" =~ ^\^\(([^()]*)\)\$$ ]]; then
+    inner="${BASH_REMATCH[1]}"
+    IFS='|' read -r -a patterns <<< "$inner"
+    for alt in "${patterns[@]}"; do patterns_checked+=("^($alt)\$"); done
+  else
+    patterns_checked=("$tsan_tests")
+  fi
+  for alt in "${patterns_checked[@]}"; do
+    if ! ctest --test-dir "$dir" -N -R "$alt" | grep -Eq 'Total Tests: [1-9]'; then
+      echo "sanitize: tsan: FRODE_TSAN_TESTS pattern '$alt' matches no test of frode_tsan_tests" \
+           "(add its file to frode_tsan_tests in tests/CMakeLists.txt)" >&2
+      return 1
+    fi
+  done
 }
 
 stage_fuzz() {

@@ -83,7 +83,10 @@ foreach(mode ${_frode_install_modes})
                    -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install-test
                    -DSHARED=${BUILD_SHARED_LIBS}
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.cmake)
-  set_tests_properties(install.${mode} PROPERTIES LABELS install TIMEOUT 1500)
+  # COST: the longest tests of the suite (a configure and build each, ~45 and ~135 s), so
+  # ctest -j starts them first instead of after the ~1300 short ones (a fresh clone has no
+  # CTestCostData.txt to order by).
+  set_tests_properties(install.${mode} PROPERTIES LABELS install TIMEOUT 1500 COST 1000)
 endforeach()
 
 # The sweep (tests/sweep): the spec, the farm on threads and the command without MPI run
@@ -108,4 +111,22 @@ if(FRODE_WITH_MPI AND FRODE_WITH_TUNING AND NOT FRODE_SANITIZE AND NOT FRODE_BUI
   target_include_directories(frode_sweep_mpi_tests PRIVATE ${FRODE_INCLUDE_ROOT})
   target_compile_definitions(frode_sweep_mpi_tests PRIVATE FRODE_BINARY="$<TARGET_FILE:frode>"
                              FRODE_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+endif()
+
+# The TSan stage's binary (scripts/sanitize.sh, FRODE_TSAN_TESTS): the four test files that
+# hold the threaded tests, so a thread-sanitizer tree compiles 4 test files instead of the 53
+# of the three binaries they belong to (most of the stage's time was that build). Its tests
+# keep their names; it is built only on request (EXCLUDE_FROM_ALL), so a full build of a
+# TSan tree registers each test once, from its own binary. A test added to
+# FRODE_TSAN_TESTS from another file needs that file here: the stage fails on a pattern
+# that matches no test.
+if(FRODE_SANITIZE MATCHES "thread" AND FRODE_WITH_TUNING)
+  frode_add_test(NAME frode_tsan_tests
+                 SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/solvers/thread_safety_test.cc
+                         ${CMAKE_CURRENT_SOURCE_DIR}/solvers/delay_problem_test.cc
+                         ${CMAKE_CURRENT_SOURCE_DIR}/models/automobile_simulate_test.cc
+                         ${CMAKE_CURRENT_SOURCE_DIR}/tuning/tuning_test.cc
+                 LIBS frode::tuning frode::models frode::solvers frode::verification)
+  set_target_properties(frode_tsan_tests PROPERTIES EXCLUDE_FROM_ALL ON)
+  target_compile_definitions(frode_tsan_tests PRIVATE FRODE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()
