@@ -12,8 +12,13 @@ endif()
 
 # ccache, where installed, makes rebuilds across build folders cheap; it changes no output.
 find_program(FRODE_CCACHE ccache)
+# The test binaries' precompiled header (cmake/FrodeTesting.cmake) is cacheable only with
+# this sloppiness (otherwise ccache runs every test file uncached: "could not use
+# precompiled header"); nothing here uses __DATE__ or __TIME__.
 if(FRODE_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
-  set(CMAKE_CXX_COMPILER_LAUNCHER ${FRODE_CCACHE})
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${CMAKE_COMMAND} -E env
+      CCACHE_SLOPPINESS=pch_defines,time_macros,include_file_mtime,include_file_ctime
+      ${FRODE_CCACHE})
 endif()
 
 # What to build (docs/library.md, "Installing"). Each part that is off drops the packages
