@@ -9,8 +9,8 @@
 #         -DFRODE_BUILD_FUZZERS=ON, so its libraries also carry libFuzzer's coverage
 #         instrumentation and the fuzz stage links its harnesses against them instead of
 #         compiling the libraries a second time (about 4 of the fuzz stage's 8 minutes).
-#   tsan  clang, -DFRODE_SANITIZE=thread, the binary frode_tsan_tests (the four test files
-#         that hold them): the threaded paths (FRODE_TSAN_TESTS): parallel
+#   tsan  clang, -DFRODE_SANITIZE=thread, the binary frode_tsan_tests (only the test files
+#         that define them): the threaded paths (FRODE_TSAN_TESTS): parallel
 #         solves with every scheme and history, the automobile robustness grid and loops on
 #         threads, the tuner's parallel scenarios.
 #   fuzz  clang, in the asan stage's tree (ASan + UBSan + coverage): every fuzz/<name>_fuzzer.cc
@@ -80,8 +80,8 @@ stage_asan() {
 
 stage_tsan() {
   local dir="$root/tsan"
-  configure "$dir" -DFRODE_SANITIZE=thread
-  # frode_tsan_tests: only the test files that hold these tests (tests/CMakeLists.txt).
+  # frode_tsan_tests: only the test files that define these tests (tests/CMakeLists.txt).
+  configure "$dir" -DFRODE_SANITIZE=thread -DFRODE_TSAN_TESTS="$tsan_tests"
   cmake --build "$dir" -j "$jobs" --target frode_tsan_tests
   tsan_check_patterns "$dir"
   ctest --test-dir "$dir" --output-on-failure -j "$jobs" --timeout 1800 -R "$tsan_tests"

@@ -113,20 +113,35 @@ if(FRODE_WITH_MPI AND FRODE_WITH_TUNING AND NOT FRODE_SANITIZE AND NOT FRODE_BUI
                              FRODE_MPIEXEC="${MPIEXEC_EXECUTABLE}")
 endif()
 
-# The TSan stage's binary (scripts/sanitize.sh, FRODE_TSAN_TESTS): the four test files that
-# hold the threaded tests, so a thread-sanitizer tree compiles 4 test files instead of the 53
-# of the three binaries they belong to (most of the stage's time was that build). Its tests
-# keep their names; it is built only on request (EXCLUDE_FROM_ALL), so a full build of a
-# TSan tree registers each test once, from its own binary. A test added to
-# FRODE_TSAN_TESTS from another file needs that file here: the stage fails on a pattern
-# that matches no test.
-if(FRODE_SANITIZE MATCHES "thread" AND FRODE_WITH_TUNING)
-  frode_add_test(NAME frode_tsan_tests
-                 SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/solvers/thread_safety_test.cc
-                         ${CMAKE_CURRENT_SOURCE_DIR}/solvers/delay_problem_test.cc
-                         ${CMAKE_CURRENT_SOURCE_DIR}/models/automobile_simulate_test.cc
-                         ${CMAKE_CURRENT_SOURCE_DIR}/tuning/tuning_test.cc
+# The TSan stage's binary (scripts/sanitize.sh): every test file of solvers/, models/ and
+# tuning/ (the libraries it links) that defines a TEST whose Suite.Name matches
+# FRODE_TSAN_TESTS (the stage passes its regex), instead of the ~55 files of the three
+# binaries those tests belong to: most of the stage's time was that build. Its tests keep
+# their names; it exists only in a thread-sanitizer tree and is built only on request
+# (EXCLUDE_FROM_ALL), so a full build of such a tree registers each test once.
+set(FRODE_TSAN_TESTS "" CACHE STRING "Regex of the tests of frode_tsan_tests (TSan trees)")
+if(FRODE_SANITIZE MATCHES "thread" AND FRODE_WITH_TUNING AND FRODE_TSAN_TESTS)
+  file(GLOB_RECURSE _frode_tsan_candidates CONFIGURE_DEPENDS
+       ${CMAKE_CURRENT_SOURCE_DIR}/solvers/*_test.cc ${CMAKE_CURRENT_SOURCE_DIR}/models/*_test.cc
+       ${CMAKE_CURRENT_SOURCE_DIR}/tuning/*_test.cc)
+  set(_frode_tsan_sources)
+  foreach(src ${_frode_tsan_candidates})
+    file(STRINGS ${src} _tests REGEX "^TEST(_F)?\\([A-Za-z0-9_]+, *[A-Za-z0-9_]+\\)")
+    foreach(line ${_tests})
+      string(REGEX REPLACE "^TEST(_F)?\\(([A-Za-z0-9_]+), *([A-Za-z0-9_]+)\\).*" "\\2.\\3" _name "${line}")
+      if(_name MATCHES "${FRODE_TSAN_TESTS}")
+        list(APPEND _frode_tsan_sources ${src})
+        break()
+      endif()
+    endforeach()
+  endforeach()
+  if(NOT _frode_tsan_sources)
+    message(FATAL_ERROR "FRODE_TSAN_TESTS matches no TEST in tests/{solvers,models,tuning}")
+  endif()
+  frode_add_test(NAME frode_tsan_tests SOURCES ${_frode_tsan_sources}
                  LIBS frode::tuning frode::models frode::solvers frode::verification)
   set_target_properties(frode_tsan_tests PROPERTIES EXCLUDE_FROM_ALL ON)
   target_compile_definitions(frode_tsan_tests PRIVATE FRODE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  list(LENGTH _frode_tsan_sources _n)
+  message(STATUS "frode_tsan_tests: ${_n} test files")
 endif()
