@@ -1,6 +1,7 @@
 #include "frode/special/mittag_leffler.h"
 
 #include "frode/special/complex_exp.h"
+#include "frode/special/reciprocal_gamma.h"
 
 #if FRODE_WITH_MULTIPRECISION
 #include "frode/special/mittag_leffler_multiprecision.h"
@@ -63,9 +64,9 @@ bool IsInteger(double x) { return std::isfinite(x) && x == std::floor(x); }
 double ReciprocalGamma(double x) {
   if (x <= 0.0 && IsInteger(x)) return 0.0;
   if (x > -170.0 && x < 171.0) {
-    // tgamma is accurate to a few ulp in this range and avoids the cancellation of
-    // exp(-lgamma) for large |lgamma|.
-    return 1.0 / std::tgamma(x);
+    // Accurate to a few ulp in this range (as glibc's tgamma, at a third of its cost; see
+    // reciprocal_gamma.h) without the cancellation of exp(-lgamma) for large |lgamma|.
+    return internal::ReciprocalGammaFast(x);
   }
   int sign = 1;
   const double lg = lgamma_r(x, &sign);
@@ -287,19 +288,68 @@ ContourParameters OptimalParametersUnbounded(double phi_left, double p, double l
 
 // log(1 + i u)^2 = (log(1 + u^2), 2 atan u) at u = h k, k = 0..n: the shape of the
 // parabola s = mu (1 + i u)^2 in log form, independent of mu and of (alpha, beta, gamma).
-// Contours come in few shapes (the levels are on a grid), so one table per shape is kept
-// per thread: evaluators with new parameters, as for mixed arguments, reuse it.
+// Contours come in few shapes (the levels are on a grid), so one table per step h is kept
+// per thread: evaluators with new parameters, as for mixed arguments, reuse it. The table
+// of h serves every n (node k is the same for all), and grows when a longer one is asked
+// for; the returned table holds at least n + 1 nodes.
 const std::vector<std::complex<double>>& ParabolaLogShape(double h, int n) {
-  thread_local std::map<std::pair<double, int>, std::vector<std::complex<double>>> shapes;
-  auto it = shapes.find({h, n});
-  if (it != shapes.end()) return it->second;
-  if (shapes.size() >= 256) shapes.clear();
-  std::vector<std::complex<double>> shape(n + 1);
+  thread_local std::map<double, std::vector<std::complex<double>>> shapes;
+  auto it = shapes.find(h);
+  if (it == shapes.end()) {
+    if (shapes.size() >= 256) shapes.clear();
+    it = shapes.emplace(h, std::vector<std::complex<double>>()).first;
+  }
+  std::vector<std::complex<double>>& shape = it->second;
+  for (int k = static_cast<int>(shape.size()); k <= n; ++k) {
+    const double u = h * k;
+    shape.emplace_back(std::log1p(u * u), 2.0 * std::atan(u));
+  }
+  return shape;
+}
+
+// The exponents of the contour nodes k = 0..n (u = h k, log s = log mu + shape[k]): of
+// s^{s_exponent} into re/im[k] and of e^{s - shift} s^{power} into re/im[n + 1 + k].
+// Compiled for wider vectors where the CPU has them (the same bits: complex_exp.h).
+FRODE_INTERNAL_WIDE_VECTOR_CLONES
+void ContourNodeExponents(const std::complex<double>* shape, int n, double mu, double h,
+                          double s_exponent, double power, double shift, double* re,
+                          double* im) {
+  const double log_mu = std::log(mu);
+  const int count = n + 1;
   for (int k = 0; k <= n; ++k) {
     const double u = h * k;
-    shape[k] = {std::log1p(u * u), 2.0 * std::atan(u)};
+    const double log_re = log_mu + shape[k].real(), log_im = shape[k].imag();
+    const double s_re = mu * (1.0 - u * u), s_im = 2.0 * mu * u;
+    re[k] = s_exponent * log_re;
+    im[k] = s_exponent * log_im;
+    re[count + k] = (s_re - shift) + power * log_re;
+    im[count + k] = s_im + power * log_im;
   }
-  return shapes.emplace(std::make_pair(h, n), std::move(shape)).first->second;
+}
+
+// The nodes -n..n (index k + n) from the exponentials of ContourNodeExponents: s_pow and
+// the weight (h / pi) mu (1 + i u) e^{s - shift} s^{power}; the node at -u is the conjugate
+// of the node at u.
+FRODE_INTERNAL_WIDE_VECTOR_CLONES
+void ContourNodes(const std::complex<double>* exponentials, int n, double mu, double h,
+                  std::complex<double>* s_pow, std::complex<double>* weight) {
+  const int count = n + 1;
+  const double scale = (h / kPi) * mu;
+  auto weight_at = [&](int k) {
+    const double jr = scale * 1.0, ji = scale * (h * k);
+    const std::complex<double> e = exponentials[count + k];
+    return std::complex<double>(jr * e.real() - ji * e.imag(), jr * e.imag() + ji * e.real());
+  };
+  // u = 0 on its own: its node is stored once, as the conjugate, as it always was.
+  s_pow[n] = std::conj(exponentials[0]);
+  weight[n] = std::conj(weight_at(0));
+  for (int k = 1; k <= n; ++k) {
+    const std::complex<double> w = weight_at(k);
+    s_pow[n + k] = exponentials[k];
+    weight[n + k] = w;
+    s_pow[n - k] = std::conj(exponentials[k]);
+    weight[n - k] = std::conj(w);
+  }
 }
 
 // A trapezoidal contour sum with what its error estimate needs: the sum of |terms|, the
@@ -658,7 +708,9 @@ struct MittagLefflerEvaluator::Impl {
     if (x <= 0.0 && IsInteger(x)) {
       c = 0.0;
     } else if (x < 171.0 && series.log_rising < 700.0) {
-      c = std::exp(series.log_rising) / std::tgamma(x);
+      // gamma = 1: (1)_k / k! = 1 exactly, without an exp per coefficient.
+      const double recip_gamma = internal::ReciprocalGammaFast(x);
+      c = series.log_rising == 0.0 ? recip_gamma : std::exp(series.log_rising) * recip_gamma;
     } else {
       int sign = 1;
       const double lg = lgamma_r(x, &sign);
@@ -995,7 +1047,6 @@ struct MittagLefflerEvaluator::Impl {
     contour->shift = mu > 600.0 ? mu : 0.0;
     contour->s_pow.resize(2 * n + 1);
     contour->weight.resize(2 * n + 1);
-    const double log_mu = std::log(mu);
     const double power = integer_gamma ? alpha * m - beta : -beta;
     const double s_exponent = integer_gamma ? alpha : -alpha;
     const std::vector<Complex>& shape = ParabolaLogShape(h, n);
@@ -1010,29 +1061,11 @@ struct MittagLefflerEvaluator::Impl {
     exponent_re.resize(2 * count);
     exponent_im.resize(2 * count);
     exponential.resize(2 * count);
-    double* re = exponent_re.data();
-    double* im = exponent_im.data();
-    for (int k = 0; k <= n; ++k) {
-      const double u = h * k;
-      const Complex log_s = log_mu + shape[k];
-      const Complex s(mu * (1.0 - u * u), 2.0 * mu * u);
-      const Complex pow_exponent = s_exponent * log_s;
-      const Complex weight_exponent = s - contour->shift + power * log_s;
-      re[k] = pow_exponent.real();
-      im[k] = pow_exponent.imag();
-      re[count + k] = weight_exponent.real();
-      im[count + k] = weight_exponent.imag();
-    }
-    const Complex* exponentials = exponential.data();
-    internal::ExpComplexMany(re, im, exponential.data(), 2 * count);
-    for (int k = 0; k <= n; ++k) {
-      const double u = h * k;
-      const Complex jacobian = (h / kPi) * mu * Complex(1.0, u);
-      contour->s_pow[k + n] = exponentials[k];
-      contour->weight[k + n] = MultiplyFinite(jacobian, exponentials[count + k]);
-      contour->s_pow[n - k] = std::conj(contour->s_pow[k + n]);
-      contour->weight[n - k] = std::conj(contour->weight[k + n]);
-    }
+    ContourNodeExponents(shape.data(), n, mu, h, s_exponent, power, contour->shift,
+                         exponent_re.data(), exponent_im.data());
+    internal::ExpComplexMany(exponent_re.data(), exponent_im.data(), exponential.data(),
+                             2 * count);
+    ContourNodes(exponential.data(), n, mu, h, contour->s_pow.data(), contour->weight.data());
     if (count > 4096) {  // a rare huge contour does not keep its scratch for the thread
       std::vector<double>().swap(exponent_re);
       std::vector<double>().swap(exponent_im);
