@@ -83,7 +83,10 @@ foreach(mode ${_frode_install_modes})
                    -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install-test
                    -DSHARED=${BUILD_SHARED_LIBS}
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.cmake)
-  set_tests_properties(install.${mode} PROPERTIES LABELS install TIMEOUT 1500)
+  # COST: the longest tests of the suite (a configure and build each, ~45 and ~135 s), so
+  # ctest -j starts them first instead of after the ~1300 short ones (a fresh clone has no
+  # CTestCostData.txt to order by).
+  set_tests_properties(install.${mode} PROPERTIES LABELS install TIMEOUT 1500 COST 1000)
 endforeach()
 
 # The sweep (tests/sweep): the spec, the farm on threads and the command without MPI run
@@ -108,4 +111,37 @@ if(FRODE_WITH_MPI AND FRODE_WITH_TUNING AND NOT FRODE_SANITIZE AND NOT FRODE_BUI
   target_include_directories(frode_sweep_mpi_tests PRIVATE ${FRODE_INCLUDE_ROOT})
   target_compile_definitions(frode_sweep_mpi_tests PRIVATE FRODE_BINARY="$<TARGET_FILE:frode>"
                              FRODE_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+endif()
+
+# The TSan stage's binary (scripts/sanitize.sh): every test file of solvers/, models/ and
+# tuning/ (the libraries it links) that defines a TEST whose Suite.Name matches
+# FRODE_TSAN_TESTS (the stage passes its regex), instead of the ~55 files of the three
+# binaries those tests belong to: most of the stage's time was that build. Its tests keep
+# their names; it exists only in a thread-sanitizer tree and is built only on request
+# (EXCLUDE_FROM_ALL), so a full build of such a tree registers each test once.
+set(FRODE_TSAN_TESTS "" CACHE STRING "Regex of the tests of frode_tsan_tests (TSan trees)")
+if(FRODE_SANITIZE MATCHES "thread" AND FRODE_WITH_TUNING AND FRODE_TSAN_TESTS)
+  file(GLOB_RECURSE _frode_tsan_candidates CONFIGURE_DEPENDS
+       ${CMAKE_CURRENT_SOURCE_DIR}/solvers/*_test.cc ${CMAKE_CURRENT_SOURCE_DIR}/models/*_test.cc
+       ${CMAKE_CURRENT_SOURCE_DIR}/tuning/*_test.cc)
+  set(_frode_tsan_sources)
+  foreach(src ${_frode_tsan_candidates})
+    file(STRINGS ${src} _tests REGEX "^TEST(_F)?\\([A-Za-z0-9_]+, *[A-Za-z0-9_]+\\)")
+    foreach(line ${_tests})
+      string(REGEX REPLACE "^TEST(_F)?\\(([A-Za-z0-9_]+), *([A-Za-z0-9_]+)\\).*" "\\2.\\3" _name "${line}")
+      if(_name MATCHES "${FRODE_TSAN_TESTS}")
+        list(APPEND _frode_tsan_sources ${src})
+        break()
+      endif()
+    endforeach()
+  endforeach()
+  if(NOT _frode_tsan_sources)
+    message(FATAL_ERROR "FRODE_TSAN_TESTS matches no TEST in tests/{solvers,models,tuning}")
+  endif()
+  frode_add_test(NAME frode_tsan_tests SOURCES ${_frode_tsan_sources}
+                 LIBS frode::tuning frode::models frode::solvers frode::verification)
+  set_target_properties(frode_tsan_tests PROPERTIES EXCLUDE_FROM_ALL ON)
+  target_compile_definitions(frode_tsan_tests PRIVATE FRODE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  list(LENGTH _frode_tsan_sources _n)
+  message(STATUS "frode_tsan_tests: ${_n} test files")
 endif()
