@@ -105,10 +105,11 @@ inline double ExpKernel(double x) {
   // 2^n in two factors, so that n down to -2044 scales without leaving the exponent range.
   // k1 = floor(k / 2) by a logical shift of k + 4096 (exact for k >= -4096): x86 vectors
   // below AVX-512 have no arithmetic shift of 64-bit lanes, which kept this loop scalar.
-  const std::int64_t k = RoundedBits(shifted);
-  const std::int64_t k1 =
-      static_cast<std::int64_t>((static_cast<std::uint64_t>(k) + 4096) >> 1) - 2048;
-  return p * PowerOfTwo(k1) * PowerOfTwo(k - k1);
+  // Both halves in unsigned (wrapping) arithmetic, like RoundedBits: outside the range k is
+  // garbage whose result is discarded, and k - k1 must not be a signed overflow there.
+  const std::uint64_t k = static_cast<std::uint64_t>(RoundedBits(shifted));
+  const std::uint64_t k1 = ((k + 4096) >> 1) - 2048;
+  return p * PowerOfTwo(static_cast<std::int64_t>(k1)) * PowerOfTwo(static_cast<std::int64_t>(k - k1));
 }
 
 // sin x and cos x for |x| <= kMaxSinCosArgument.

@@ -586,6 +586,21 @@ bool ReciprocalGammaDoubleDouble(mpfr_srcptr x, mpfr_ptr out, double* relative_e
   return true;
 }
 
+// MPFR keeps caches per thread (the constants it computes, such as log 2 in mpfr_exp_2, and
+// its pool of mpz limbs) that a thread's exit does not free: a worker thread that met a
+// multiprecision fallback (the grid error's, a parallel sweep's) leaked them. Every entry
+// point calls this first, so the guard is constructed before this file's thread_local
+// tables and destroyed after them, when the thread ends.
+namespace {
+void ReleaseMpfrCachesAtThreadExit() {
+  struct Release {
+    ~Release() { mpfr_free_cache(); }
+  };
+  thread_local Release release;
+  (void)release;
+}
+}  // namespace
+
 }  // namespace
 
 struct MultiprecisionSeries::Impl {
@@ -952,6 +967,7 @@ struct MultiprecisionSeries::Impl {
 };
 
 ReciprocalGammaCheck CheckReciprocalGamma(double alpha, int k, double beta, int bits) {
+  ReleaseMpfrCachesAtThreadExit();
   ReciprocalGammaCheck check;
   Real x(64), out(std::max(bits, 64)), exact(std::max(bits, 64) + 64);
   ExactAffine(alpha, k, beta, x);
@@ -991,6 +1007,7 @@ int MultiprecisionSeries::CachedPrecisionBits() const {
 
 MultiprecisionSeriesResult MultiprecisionSeries::Evaluate(std::complex<double> z, int max_bits,
                                                           int max_terms) {
+  ReleaseMpfrCachesAtThreadExit();
   MultiprecisionSeriesResult result;
   result.value = {kNaN, kNaN};
   auto refuse = [&](std::string why) {
