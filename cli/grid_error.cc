@@ -6,7 +6,7 @@
 #include <system_error>
 #include <thread>
 
-#include "frode/solvers/mesh.h"
+#include "frode/solvers/fixed_mesh.h"
 #include "frode/solvers/solve.h"
 
 namespace frode::cli {
@@ -21,17 +21,14 @@ std::size_t PieceColumns(Eigen::Index dimension) {
                                  1, 4096);
 }
 
-// The mesh Solve builds for these options (solvers/solve.cc), where it is known before the
-// solve; empty for adaptive solves and explicit meshes. Max checks the solution's points
-// against it bit for bit, so a mismatch costs the thread, never a wrong value.
+// The mesh Solve steps on for these options, where it is known before the solve; empty for
+// adaptive solves. Max checks the solution's points against it bit for bit, so a mismatch
+// costs the thread, never a wrong value.
 std::vector<double> PlannedMesh(const Problem& problem, const SolverOptions& options,
                                 std::size_t steps) {
-  if (options.adaptive || !options.mesh.empty()) return {};
+  if (options.adaptive) return {};
   try {
-    const Mesh mesh = options.mesh_grading == 1.0
-                          ? Mesh::Uniform(problem.t0, problem.T, steps)
-                          : Mesh::Graded(problem.t0, problem.T, steps, options.mesh_grading);
-    return mesh.points();
+    return FixedMesh(problem, options, steps).points();
   } catch (...) {
     return {};  // options the solve will refuse: nothing to plan
   }

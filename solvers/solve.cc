@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "frode/solvers/adaptive/adaptive_stepper.h"
+#include "frode/solvers/fixed_mesh.h"
 #include "frode/solvers/memory.h"
 #include "frode/solvers/mesh.h"
 #include "frode/solvers/nonlinear/nonlinear_solver.h"
@@ -19,6 +20,13 @@
 #include "frode/solvers/stability_probe.h"
 
 namespace frode {
+
+Mesh FixedMesh(const Problem& problem, const SolverOptions& options, std::size_t num_steps) {
+  if (!options.mesh.empty()) return Mesh::FromPoints(options.mesh);
+  return options.mesh_grading == 1.0
+             ? Mesh::Uniform(problem.t0, problem.T, num_steps)
+             : Mesh::Graded(problem.t0, problem.T, num_steps, options.mesh_grading);
+}
 namespace {
 
 // Magnitudes no physical solution reaches; past it an overflowing f signals blow-up.
@@ -367,11 +375,8 @@ Solution SolveUnguarded(const Problem& problem, const SolverOptions& user_option
   // steps) and are thinned at the end.
   StepStore store(&solution, options.output_every, !options.adaptive);
   try {
-    mesh = options.adaptive              ? Mesh::Growing(problem.t0, problem.T, num_steps)
-           : !options.mesh.empty()       ? Mesh::FromPoints(options.mesh)
-           : options.mesh_grading == 1.0 ? Mesh::Uniform(problem.t0, problem.T, num_steps)
-                                         : Mesh::Graded(problem.t0, problem.T, num_steps,
-                                                        options.mesh_grading);
+    mesh = options.adaptive ? Mesh::Growing(problem.t0, problem.T, num_steps)
+                            : FixedMesh(problem, options, num_steps);
     store.Allocate(problem, num_steps, mesh.t(0));
   } catch (const std::bad_alloc&) {
     return Refuse(SolverStatus::kInsufficientMemory,

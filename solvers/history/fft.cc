@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "frode/solvers/fft/real_fft.h"
+#include "frode/solvers/memory.h"
 
 namespace frode {
 namespace {
@@ -168,9 +169,7 @@ class ZeroedArray {
       mapped_ = p;
       const auto start = (reinterpret_cast<std::uintptr_t>(p) + kHugePage - 1) & ~(kHugePage - 1);
       data_ = reinterpret_cast<double*>(start);
-#ifdef MADV_HUGEPAGE
-      madvise(data_, HeldBytes(bytes), MADV_HUGEPAGE);  // advice only; failure is harmless
-#endif
+      AdviseHugePages(data_, HeldBytes(bytes));  // whole huge pages: the advice covers all
     } else {
       void* p = nullptr;
       if (posix_memalign(&p, 64, bytes) != 0) throw std::bad_alloc();
