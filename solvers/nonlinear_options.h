@@ -35,6 +35,10 @@ enum class JacobianType {
 const char* ToString(JacobianType type);
 std::optional<JacobianType> JacobianTypeFromString(std::string_view name);
 
+// NonlinearSolverOptions::max_steps_between_jacobians = 0 for a sparse (KLU) Newton
+// matrix: CVODE's MSBP.
+inline constexpr int kAutomaticStepsBetweenSparseJacobians = 20;
+
 struct NonlinearSolverOptions {
   NonlinearSolverType type = NonlinearSolverType::kNewton;
   JacobianType jacobian = JacobianType::kAutomatic;

@@ -37,20 +37,27 @@ double NewtonBytes(const NewtonJacobianPlan& plan, double d) {
   return 0.0;
 }
 
-// Multiply-adds of one Newton iteration (Jacobian and linear solve).
-double NewtonIterationWork(const NewtonJacobianPlan& plan, double d) {
+// Multiply-adds of one implicit step's Newton linear algebra: kNewtonIterationsPerStep
+// iterations, each a factorization (dense, fd, KINSOL on KLU) or a solve with a kept one
+// plus its share of the factorization (frode's modified Newton on KLU).
+double NewtonStepWork(const NewtonJacobianPlan& plan, double d) {
   using Kind = NewtonJacobianPlan::Kind;
   switch (plan.kind) {
     case Kind::kNone:
-      return d;
-    case Kind::kFiniteDifference:
-      return d * d * d / 3.0 + d * d;  // LU plus d calls of an f costing ~d
+      return kNewtonIterationsPerStep * d;
+    case Kind::kFiniteDifference:  // LU plus d calls of an f costing ~d
     case Kind::kDense:
-      return d * d * d / 3.0 + d * d;
-    case Kind::kSparse:
-      return kKluWorkPerFactorEntry * kKluFillFactor * (plan.nonzeros + d);
+      return kNewtonIterationsPerStep * (d * d * d / 3.0 + d * d);
+    case Kind::kSparse: {
+      const double factor_entries = kKluFillFactor * (plan.nonzeros + d);
+      const double factorization = kKluWorkPerFactorEntry * factor_entries;
+      if (plan.steps_per_factorization <= 1.0)
+        return kNewtonIterationsPerStep * (factorization + factor_entries);
+      return kNewtonIterationsPerStep * factor_entries +
+             factorization / plan.steps_per_factorization;
+    }
   }
-  return d;
+  return kNewtonIterationsPerStep * d;
 }
 
 bool Fits(const Problem& problem, const SolverOptions& options, const Scheme& scheme,
@@ -90,6 +97,10 @@ NewtonJacobianPlan PlanNewtonJacobian(const Problem& problem, const SolverOption
       break;
   }
   plan.dense_analytic = dense && !sparse;
+  if (plan.kind == Kind::kSparse && options.nonlinear.type == NonlinearSolverType::kNewton) {
+    const int kept = options.nonlinear.max_steps_between_jacobians;
+    plan.steps_per_factorization = kept > 0 ? kept : kAutomaticStepsBetweenSparseJacobians;
+  }
   return plan;
 }
 
@@ -121,7 +132,7 @@ double EstimateWork(const Problem& problem, const SolverOptions& options, std::s
   const double calls = implicit ? kNewtonIterationsPerStep + 1.0 : 2.0 * options.corrector_iterations;
   double work = history + n * calls * d;
   if (plan.kind != NewtonJacobianPlan::Kind::kNone)
-    work += n * kNewtonIterationsPerStep * NewtonIterationWork(plan, d);
+    work += n * NewtonStepWork(plan, d);
   return work;
 }
 

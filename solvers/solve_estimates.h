@@ -21,6 +21,13 @@ struct NewtonJacobianPlan {
   Kind kind = Kind::kNone;  // kNone: explicit scheme or fixed-point iteration
   double nonzeros = 0.0;    // kSparse: stored entries of J_f
   bool dense_analytic = false;  // kDense or kSparse from an analytic dense Jacobian
+  // kSparse: implicit steps one factorization serves. frode's modified Newton keeps the
+  // matrix and its KLU factors across steps (NonlinearSolverOptions::
+  // max_steps_between_jacobians, automatic 20), so a step costs its corrections' solves and
+  // a share of one factorization; KINSOL ("kinsol") is counted at one per iteration, as it
+  // runs with max_setup_calls = 1 (heat, 2^12 steps: 8608 factorizations for 8607
+  // iterations, docs/performance.md).
+  double steps_per_factorization = 1.0;
 };
 NewtonJacobianPlan PlanNewtonJacobian(const Problem& problem, const SolverOptions& options,
                                       const Scheme& scheme, double sparse_nonzeros);

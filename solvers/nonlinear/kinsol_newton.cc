@@ -56,7 +56,6 @@ int KeepKluAnalysis(SUNLinearSolver) { return SUNLS_SUCCESS; }
 constexpr int kKluOrderingAmd = 0;
 
 // Modified Newton across steps (NonlinearSolverOptions::max_steps_between_jacobians).
-constexpr int kAutomaticStepsBetweenSparseJacobians = 20;  // CVODE's MSBP
 constexpr long kReusedMaxSetupCalls = 10;                  // KINSOL's default msbset
 constexpr int kMaxIterationsWithReusedJacobian = 3;        // CVODE's NLS_MAXCOR
 constexpr double kSlowConvergenceRate = 0.3;               // CVODE's CRDOWN

@@ -18,7 +18,6 @@
 namespace frode {
 namespace {
 
-constexpr int kAutomaticStepsBetweenJacobians = 20;  // CVODE's MSBP
 // CVODE's NLS_MAXCOR is 3, for a tolerance of a tenth of its local error test; frode's
 // default is an absolute 1e-12 on y, which a kept matrix at rate ~0.003 reaches from a
 // predictor error of 1e-3 in 4 corrections: 5 before a refresh.
@@ -142,7 +141,7 @@ class ModifiedNewtonSolver final : public NonlinearSolver {
   bool MayKeepMatrix(const NonlinearSystem& system);
   int StepsBetweenJacobians() const {
     return options_.max_steps_between_jacobians > 0 ? options_.max_steps_between_jacobians
-                                                    : kAutomaticStepsBetweenJacobians;
+                                                    : kAutomaticStepsBetweenSparseJacobians;
   }
   // The Newton loop from y, starting with a fresh matrix or the kept one.
   Outcome Iterate(NonlinearSystem& system, Eigen::VectorXd& y, bool fresh);

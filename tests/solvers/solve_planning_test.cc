@@ -9,6 +9,7 @@
 
 #include "frode/solvers/rhs_evaluator.h"
 #include "frode/solvers/solve.h"
+#include "frode/solvers/solve_estimates.h"
 #include "frode/special/mittag_leffler.h"
 #include "frode/verification/problem_catalog.h"
 #include "tridiagonal_system.h"
@@ -158,6 +159,41 @@ TEST(MemoryEstimate, CountsTheJacobianNewtonWillHold) {
   EXPECT_GE(static_cast<double>(EstimateSolveBytes(sparse, options)), dense);
   // An explicit scheme holds no Newton matrix.
   EXPECT_LT(static_cast<double>(EstimateSolveBytes(p, Steps(4))), dense / 100.0);
+}
+
+TEST(WorkEstimate, FrodesNewtonOnKluCountsOneFactorizationPerKeptMatrix) {
+  // The heat shape: d = 10^4, a tridiagonal Jacobian, 2^12 steps. frode's modified Newton
+  // factors once per max_steps_between_jacobians steps (measured: 3 factorizations), KINSOL
+  // is counted at one per iteration; before, both were, and the 3 s heat solve was announced
+  // as "2.36 minutes" in a warning.
+  const int d = 10000;
+  Problem p = Tridiagonal(d);
+  const Eigen::SparseMatrix<double> a = TridiagonalMatrix(d);
+  p.sparse_jacobian = [a](double, const Eigen::VectorXd&, Eigen::SparseMatrix<double>& jac) {
+    jac = a;
+  };
+  SolverOptions options = Steps(4096, SchemeType::kPi2Implicit);
+  options.history = HistoryType::kFft;
+  options.nonlinear.jacobian = JacobianType::kSparse;
+  const double history_and_f = [&] {
+    SolverOptions fixed_point = options;
+    fixed_point.nonlinear.type = NonlinearSolverType::kFixedPoint;
+    return EstimateSolveWork(p, fixed_point);
+  }();
+  const double newton = EstimateSolveWork(p, options) - history_and_f;
+  options.nonlinear.type = NonlinearSolverType::kKinsol;
+  const double kinsol = EstimateSolveWork(p, options) - history_and_f;
+  // Per step: 3 iterations x (factorization + solve) against 3 solves + 1/20 factorization;
+  // a factorization costs kKluWorkPerFactorEntry solves.
+  const double expected_ratio = 3.0 * (kKluWorkPerFactorEntry + 1.0) /
+                                (3.0 + kKluWorkPerFactorEntry / kAutomaticStepsBetweenSparseJacobians);
+  EXPECT_NEAR(kinsol / newton, expected_ratio, 1e-6 * expected_ratio);
+  // The whole estimate stays under the warning threshold (1/100 of the default max_work).
+  options.nonlinear.type = NonlinearSolverType::kNewton;
+  EXPECT_LT(EstimateSolveWork(p, options), kDefaultMaxWork / 100.0);
+  // Refreshing every step costs a factorization per step again.
+  options.nonlinear.max_steps_between_jacobians = 1;
+  EXPECT_NEAR((EstimateSolveWork(p, options) - history_and_f) / kinsol, 1.0, 1e-9);
 }
 
 TEST(MemoryEstimate, NewtonWithASparseJacobianAllocatesNoDenseMatrix) {
