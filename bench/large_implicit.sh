@@ -11,7 +11,15 @@
 #      bench/reaction_diffusion_example).
 # Builds nothing.
 #
-#   bench/large_implicit.sh BUILD_DIR [REPETITIONS]
+# On this project's VMs the time depends on whether the host still backs the memory a
+# process touches: right after another process freed it, fresh pages cost ~0.2 ns per
+# byte to zero; after ~45 s idle the host has reclaimed them and the kernel's zeroing costs
+# ~2 ns per byte (heat touches 820 MB: 0.15 s against 1.6-1.8 s of sys time, the wall
+# time 2.2 s against 3.5-4.2 s). PAUSE=S sleeps S seconds before every timed run, so each
+# run meets reclaimed memory, as the first run of a session does; the default (0) runs
+# back to back, as a benchmark series does. The sys column shows which case a run met.
+#
+#   [PAUSE=S] bench/large_implicit.sh BUILD_DIR [REPETITIONS]
 set -euo pipefail
 
 if [[ $# -lt 1 ]]; then
@@ -20,6 +28,7 @@ if [[ $# -lt 1 ]]; then
 fi
 build_dir=$1
 repetitions=${2:-1}
+pause=${PAUSE:-0}
 frode="$build_dir/cli/frode"
 rd="$build_dir/bench/reaction_diffusion_example"
 for exe in "$frode" "$rd"; do
@@ -33,21 +42,24 @@ done
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 
-# One timed run: prints "wall s | CPU s (user + sys)".
+# One timed run: prints "wall s | CPU s (user + sys) | sys s".
 timed() {
+  sleep "$pause"
   /usr/bin/time -f "%e %U %S" -o "$tmp/time" "$@" > "$tmp/out" 2> "$tmp/err" || {
     echo "$0: failed: $*" >&2
     cat "$tmp/err" >&2
     exit 1
   }
   read -r wall user sys < "$tmp/time"
-  echo "$wall | $(python3 -c "print(f'{$user + $sys:.2f}')")"
+  echo "$wall | $(python3 -c "print(f'{$user + $sys:.2f}')") | $sys"
 }
 
 echo "load before: $(uptime)"
 echo
-echo "| case | run | wall s | CPU s |"
-echo "|---|---|---|---|"
+echo "pause before each run: ${pause} s"
+echo
+echo "| case | run | wall s | CPU s | of which sys s |"
+echo "|---|---|---|---|---|"
 for ((i = 1; i <= repetitions; ++i)); do
   for variant in newton kinsol "newton --output-every 64"; do
     # shellcheck disable=SC2086  # the variant is the solver and optional flags
