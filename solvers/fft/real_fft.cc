@@ -1,6 +1,7 @@
 #include "frode/solvers/fft/real_fft.h"
 
 #include <fftw3.h>
+#include <pthread.h>
 
 #include <algorithm>
 #include <atomic>
@@ -78,10 +79,18 @@ void ReleaseFftwIfUnused() {  // planner_mutex held
   if (cache_destroyed && owned_plans == 0) fftw_cleanup();
 }
 
+class PlanCache;
+class BackgroundPlanner;
+// The cache and the background planner while they exist, for the fork handlers (ForkGuard).
+constinit std::atomic<PlanCache*> live_cache{nullptr};
+constinit std::atomic<BackgroundPlanner*> live_background{nullptr};
+void RegisterForkHandlers();
+
 // Map from (length, placement) to its plan; destroyed at exit, with every plan in it.
 class PlanCache {
  public:
   ~PlanCache() {
+    live_cache = nullptr;
     // The plans' destructors take the lock themselves.
     plans_.clear();
     std::lock_guard<std::mutex> lock(planner_mutex);
@@ -124,6 +133,7 @@ class PlanCache {
   }
 
  private:
+  friend class ForkGuard;
   using Key = std::pair<std::size_t, Placement>;
   std::mutex lookup_mutex_;
   std::condition_variable planned_;
@@ -157,7 +167,12 @@ class UntouchedArray {
 // The cache exists from the first plan of any kind on (so that its destructor, which
 // releases FFTW's memory, runs at exit after every plan made before it is gone).
 PlanCache& Cache() {
-  static PlanCache cache;
+  static PlanCache& cache = *[] {
+    static PlanCache made;
+    live_cache = &made;
+    RegisterForkHandlers();
+    return &made;
+  }();
   return cache;
 }
 
@@ -166,10 +181,8 @@ PlanCache& Cache() {
 // joined while the cache still exists.
 class BackgroundPlanner {
  public:
-  ~BackgroundPlanner() {
-    stop_ = true;
-    if (thread_.joinable()) thread_.join();
-  }
+  BackgroundPlanner();
+  ~BackgroundPlanner();
   void Start(const std::vector<std::size_t>& lengths, Placement placement) {
     std::lock_guard<std::mutex> lock(mutex_);
     if (started_) return;
@@ -190,17 +203,86 @@ class BackgroundPlanner {
   }
 
  private:
+  friend class ForkGuard;
   std::mutex mutex_;
   bool started_ = false;
   std::atomic<bool> stop_{false};
   std::thread thread_;
 };
 
+// fork() while another thread plans would leave the child with the planner lock held by a
+// thread it does not have, a length "in flight" nobody will finish, and a joinable planner
+// thread that does not exist (its exit would wait on it forever): a Python
+// multiprocessing pool forked next to a solve, say. The handlers (pthread_atfork) take
+// every lock of this layer before the fork, in the order the code nests them (the
+// background planner's, the cache's lookup lock, the planner lock), so no plan is half made
+// and FFTW's planner state is whole; the parent then releases them, and the child also
+// forgets what only the vanished threads were doing. A history object whose own planner
+// thread was running (fft.h) belongs to a solve in a thread the child does not have; a
+// fork from inside a solve's callbacks is not supported.
+class ForkGuard {
+ public:
+  static void Register() {
+    static const bool registered = pthread_atfork(&Prepare, &Parent, &Child) == 0;
+    (void)registered;
+  }
+
+ private:
+  // What Prepare locked, for the handlers after the fork (another thread may create the
+  // background planner meanwhile; it then holds nothing to release).
+  static inline PlanCache* locked_cache = nullptr;
+  static inline BackgroundPlanner* locked_background = nullptr;
+
+  static void Prepare() {
+    locked_background = live_background.load();
+    if (locked_background) locked_background->mutex_.lock();
+    locked_cache = live_cache.load();
+    if (locked_cache) locked_cache->lookup_mutex_.lock();
+    planner_mutex.lock();
+  }
+  static void Parent() {
+    planner_mutex.unlock();
+    if (locked_cache) locked_cache->lookup_mutex_.unlock();
+    if (locked_background) locked_background->mutex_.unlock();
+  }
+  static void Child() {
+    planner_mutex.unlock();
+    if (PlanCache* c = locked_cache) {
+      c->in_flight_.clear();  // their planners are not in the child
+      // Waiters of the parent's other threads may be counted in it: a fresh one.
+      new (&c->planned_) std::condition_variable();
+      c->lookup_mutex_.unlock();
+    }
+    if (BackgroundPlanner* b = locked_background) {
+      // The handle of a thread the child does not have: dropped, never joined.
+      new (&b->thread_) std::thread();
+      b->started_ = false;
+      b->stop_ = false;
+      b->mutex_.unlock();
+    }
+  }
+};
+
+void RegisterForkHandlers() { ForkGuard::Register(); }
+
+BackgroundPlanner::BackgroundPlanner() { live_background = this; }
+
+BackgroundPlanner::~BackgroundPlanner() {
+  live_background = nullptr;
+  stop_ = true;
+  if (thread_.joinable()) thread_.join();
+}
+
 BackgroundPlanner& Background() {
   Cache();
   static BackgroundPlanner planner;
   return planner;
 }
+
+// Both made when the library is loaded, not by the first thread that plans: a fork while
+// another thread is inside a function-local static's initialisation would leave the child
+// waiting forever on that initialisation's guard. Neither touches FFTW until a plan is made.
+[[maybe_unused]] const bool made_at_load = (Background(), true);
 
 }  // namespace
 
