@@ -9,6 +9,9 @@
 #include <set>
 #include <sstream>
 #include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include <ginac/ginac.h>
 
@@ -548,6 +551,45 @@ std::optional<Expression> SymbolTable::DiffTime(const Expression& e, ExpressionE
 
 namespace {
 
+// GiNaC keeps the operands of a sum or a product in the order of its hashes, which mix in
+// the addresses of type names and the serial numbers of symbols: they change from one
+// process (address-space layout) and from one load to the next, and so did the rounding of
+// f's sums: `frode solve --problem-file` gave results differing in the last bits from run
+// to run. The tape takes the operands in the order of this key, built from names and
+// printed numbers only (state, time and parameter names are unique in a file).
+std::string OrderKey(const GiNaC::ex& e) {
+  using GiNaC::is_a;
+  std::ostringstream key;
+  if (is_a<GiNaC::add>(e) || is_a<GiNaC::mul>(e)) {
+    std::vector<std::string> operands;
+    for (std::size_t i = 0; i < e.nops(); ++i) operands.push_back(OrderKey(e.op(i)));
+    std::sort(operands.begin(), operands.end());
+    key << (is_a<GiNaC::add>(e) ? "+(" : "*(");
+    for (const std::string& operand : operands) key << operand << ',';
+    key << ')';
+  } else if (is_a<GiNaC::power>(e)) {
+    key << "^(" << OrderKey(e.op(0)) << ',' << OrderKey(e.op(1)) << ')';
+  } else if (is_a<GiNaC::function>(e)) {
+    key << GiNaC::ex_to<GiNaC::function>(e).get_name() << '(';
+    for (std::size_t i = 0; i < e.nops(); ++i) key << OrderKey(e.op(i)) << ',';
+    key << ')';
+  } else {
+    key << e;  // numbers, constants and symbols print alike in every process
+  }
+  return key.str();
+}
+
+// The operands of a sum or product in OrderKey's order.
+std::vector<GiNaC::ex> OrderedOperands(const GiNaC::ex& e) {
+  std::vector<std::pair<std::string, GiNaC::ex>> keyed;
+  for (std::size_t i = 0; i < e.nops(); ++i) keyed.emplace_back(OrderKey(e.op(i)), e.op(i));
+  std::stable_sort(keyed.begin(), keyed.end(),
+                   [](const auto& a, const auto& b) { return a.first < b.first; });
+  std::vector<GiNaC::ex> operands;
+  for (auto& [key, operand] : keyed) operands.push_back(std::move(operand));
+  return operands;
+}
+
 // Compiles GiNaC trees into a tape, one register per distinct subtree.
 class Compiler {
  public:
@@ -569,8 +611,9 @@ class Compiler {
       return Number(GiNaC::ex_to<GiNaC::numeric>(GiNaC::ex_to<GiNaC::constant>(e).evalf()));
     if (is_a<GiNaC::symbol>(e)) return Symbol(GiNaC::ex_to<GiNaC::symbol>(e));
     if (is_a<GiNaC::add>(e)) {
-      int r = Compile(e.op(0));
-      for (std::size_t i = 1; i < e.nops(); ++i) r = tape_->Apply(TapeOp::kAdd, {r, Compile(e.op(i))});
+      const std::vector<GiNaC::ex> terms = OrderedOperands(e);
+      int r = Compile(terms[0]);
+      for (std::size_t i = 1; i < terms.size(); ++i) r = tape_->Apply(TapeOp::kAdd, {r, Compile(terms[i])});
       return r;
     }
     if (is_a<GiNaC::mul>(e)) return Product(e);
@@ -610,8 +653,7 @@ class Compiler {
     int numerator = -1, denominator = -1;
     const auto times = [&](int acc, int r) { return acc < 0 ? r : tape_->Apply(TapeOp::kMul, {acc, r}); };
     bool negate = false;
-    for (std::size_t i = 0; i < e.nops(); ++i) {
-      const GiNaC::ex f = e.op(i);
+    for (const GiNaC::ex& f : OrderedOperands(e)) {
       if (GiNaC::is_a<GiNaC::numeric>(f) && GiNaC::ex_to<GiNaC::numeric>(f).is_real() &&
           GiNaC::ex_to<GiNaC::numeric>(f).to_double() == -1.0) {
         negate = !negate;

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <set>
+#include <string>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -51,6 +53,20 @@ TEST(ProblemFileCli, SolveReproducesTheCatalogProblem) {
   const auto a = nlohmann::json::parse(file.out), b = nlohmann::json::parse(catalog.out);
   EXPECT_NEAR(a["y_final"][0].get<double>(), b["y_final"][0].get<double>(), 1e-12);
   EXPECT_NEAR(a["error_final"].get<double>(), b["error_final"].get<double>(), 1e-12);
+}
+
+// Each process lays out its address space anew (ASLR), and GiNaC's term order follows it:
+// before the tape ordered terms by name, the Brusselator's y_final changed in its last
+// bits between runs (2 of 8 runs at h = 2^-10 with history direct).
+TEST(ProblemFileCli, SolveGivesTheSameBitsInEveryProcess) {
+  std::set<std::string> finals;
+  for (int run = 0; run < 6; ++run) {
+    const CommandResult r = RunFrode("solve --problem-file " + Example("brusselator.yaml") +
+                                     " --h 2^-7 --history direct --no-error-max --json --quiet");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    finals.insert(nlohmann::json::parse(r.out)["y_final"].dump());
+  }
+  EXPECT_EQ(finals.size(), 1u) << "y_final differs between processes";
 }
 
 TEST(ProblemFileCli, SolveWithoutAnExactSolutionSaysSo) {

@@ -315,13 +315,9 @@ TEST(ProblemFile, ConcurrentLoadsAndSolvesAgree) {
   for (auto& t : threads) t.join();
   for (int k = 0; k < 4; ++k) {
     ASSERT_TRUE(results[k].IsUsable()) << results[k].message;
-    if (k % 2 == 0) {
-      EXPECT_EQ(results[k].y, reference.y);  // one problem: bit for bit
-    } else {
-      // A new load orders the terms of a sum by GiNaC's hashes of its new symbols, so the
-      // rounding may differ in the last bits.
-      EXPECT_LE((results[k].y - reference.y).cwiseAbs().maxCoeff(), 1e-13);
-    }
+    // Bit for bit, also from a new load: GiNaC orders a sum's terms by hashes of its new
+    // symbols, the tape by their names (expression.cc, OrderKey).
+    EXPECT_EQ(results[k].y, reference.y) << "solve " << k;
   }
 }
 
