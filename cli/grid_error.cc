@@ -3,8 +3,11 @@
 #include <algorithm>
 #include <cstdlib>
 #include <cstring>
+#include <functional>
+#include <limits>
 #include <system_error>
 #include <thread>
+#include <utility>
 
 #include "frode/solvers/fixed_mesh.h"
 #include "frode/solvers/solve.h"
@@ -43,6 +46,24 @@ void FirstTheLastPoint(const ExactOnGrid& grid, double t_last, Eigen::Index dime
   grid(&t_last, 1, dropped);
 }
 
+// `max_error` folded with std::max, column by column in order, with
+// (y.col(j) - exact.col(j)).cwiseAbs().maxCoeff(): the one reduction of every path.
+double FoldMax(double max_error, const Eigen::Ref<const Eigen::MatrixXd>& y,
+               const Eigen::Ref<const Eigen::MatrixXd>& exact) {
+  for (Eigen::Index j = 0; j < y.cols(); ++j)
+    max_error = std::max(max_error, (y.col(j) - exact.col(j)).cwiseAbs().maxCoeff());
+  return max_error;
+}
+
+// One piece of the serial pass: the exact values at t[0..y.cols()) into *exact's first
+// columns, folded against y.
+double FoldPiece(const ExactOnGrid& grid, const double* t, const Eigen::Ref<const Eigen::MatrixXd>& y,
+                 Eigen::MatrixXd* exact, double max_error) {
+  auto values = exact->leftCols(y.cols());
+  grid(t, static_cast<std::size_t>(y.cols()), values);
+  return FoldMax(max_error, y, values);
+}
+
 // A second thread pays only where a core is free: on a saturated machine it takes its time
 // from the solve (measured at load 10 on 2 cores: the default process 7 ms slower in wall
 // time than the serial pass, the solve's own stats.seconds 15 ms slower). The 1-minute load
@@ -54,6 +75,74 @@ bool CoreLooksFree(unsigned cores) {
 }
 
 }  // namespace
+
+// The grid error folded from the observer while the solve runs (FoldDuringSolve): the
+// points output_every keeps are copied into a piece of the serial pass's size; a full piece
+// is evaluated and folded when the next kept point arrives, so that it never holds the last
+// point (error_final's), and what remains is evaluated by Max without the last point seen.
+// The pieces start at the same points as the serial pass's, since the grid function may
+// evaluate a piece as a whole.
+class GridError::Fold {
+ public:
+  // Kept points at n = 0, every, ..., strides * every; `planned_last` gives t_N, called
+  // when the first piece is full.
+  Fold(ExactOnGrid grid, Eigen::Index dimension, std::size_t every, std::size_t strides,
+       std::function<double()> planned_last)
+      : grid_(std::move(grid)), every_(every), planned_last_(std::move(planned_last)),
+        t_(std::min(PieceColumns(dimension) - 1, strides) + 1),
+        y_(dimension, static_cast<Eigen::Index>(t_.size())),
+        exact_(dimension, static_cast<Eigen::Index>(t_.size())) {}
+
+  // The observer's body. It never throws: an exception of the solve's observer ends the
+  // solve (kCallbackFailed), while the grid error's own failures have always come after
+  // the solve, from Max.
+  void See(std::size_t n, double t, const Eigen::Ref<const Eigen::VectorXd>& y) noexcept {
+    last_time_ = t;
+    last_kept_ = n % every_ == 0;
+    if (!last_kept_ || failure_) return;
+    try {
+      if (count_ == t_.size()) Evaluate(count_, planned_last_());
+      t_[count_] = t;
+      y_.col(static_cast<Eigen::Index>(count_)) = y;
+      ++count_;
+    } catch (...) {
+      failure_ = std::current_exception();
+    }
+  }
+
+  // `start` folded with every kept point seen but the last.
+  double Max(double start) {
+    if (failure_) std::rethrow_exception(failure_);
+    const std::size_t columns = last_kept_ && count_ > 0 ? count_ - 1 : count_;
+    if (columns > 0) Evaluate(columns, last_time_);
+    return std::max(start, max_error_);
+  }
+
+ private:
+  // The first `columns` of the piece; the grid function's first point is t_last, as in the
+  // serial pass.
+  void Evaluate(std::size_t columns, double t_last) {
+    if (!started_) FirstTheLastPoint(grid_, t_last, y_.rows());
+    started_ = true;
+    max_error_ = FoldPiece(grid_, t_.data(), y_.leftCols(static_cast<Eigen::Index>(columns)), &exact_,
+                           max_error_);
+    count_ = 0;
+  }
+
+  const ExactOnGrid grid_;
+  const std::size_t every_;
+  const std::function<double()> planned_last_;
+  std::vector<double> t_;      // the piece's times
+  Eigen::MatrixXd y_, exact_;  // its values and, once evaluated, their exact solution
+  std::size_t count_ = 0;      // columns of the piece filled
+  bool started_ = false;       // the grid function has seen its first point
+  bool last_kept_ = false;     // the last step seen is a kept point, in the piece
+  double last_time_ = 0.0;
+  // std::max(start, .) at the end gives the serial fold's value: std::max is exact and
+  // order-free on the non-negative errors, and a NaN start wins either way.
+  double max_error_ = -std::numeric_limits<double>::infinity();
+  std::exception_ptr failure_;
+};
 
 GridError::GridError(const CatalogProblem& catalog, const Problem& problem,
                      const SolverOptions& options, GridErrorThread thread)
@@ -95,6 +184,7 @@ GridError::~GridError() {
 }
 
 double GridError::Max(const Solution& solution, double start) {
+  if (fold_) return fold_->Max(start);
   const std::size_t count = solution.t.empty() ? 0 : solution.t.size() - 1;
   if (worker_.valid()) {
     // The worker's values serve if the solve ran on the planned points, bit for bit (a solve
@@ -110,16 +200,29 @@ double GridError::Max(const Solution& solution, double start) {
     } catch (...) {
       done = false;  // e.g. out of memory in the worker: the serial pass decides
     }
-    if (done) {
-      double max_error = start;
-      for (std::size_t n = 0; n < count; ++n) {
-        const auto c = static_cast<Eigen::Index>(n);
-        max_error = std::max(max_error, (solution.y.col(c) - planned_exact_.col(c)).cwiseAbs().maxCoeff());
-      }
-      return max_error;
-    }
+    if (done) return FoldMax(start, solution.y.leftCols(static_cast<Eigen::Index>(count)), planned_exact_);
   }
   return MaxOnThisThread(solution, count, start);
+}
+
+bool GridError::FoldDuringSolve(const Problem& problem, SolverOptions* options) {
+  if (threaded() || options->adaptive) return false;
+  const std::size_t steps = NumSteps(problem, *options);
+  const std::size_t every = options->output_every;
+  if (steps == 0 || every == 0) return false;  // options the solve refuses
+  // t_N from the mesh the solve builds, once the solve has accepted the options: planning it
+  // here could build a mesh of any size for a solve that is then refused.
+  auto planned_last = [&problem, mesh_options = *options, steps] {
+    return FixedMesh(problem, mesh_options, steps).points().back();
+  };
+  fold_ = std::make_unique<Fold>(MakeExactOnGrid(catalog_), problem.dimension(), every,
+                                 steps / every, std::move(planned_last));
+  options->observer = [fold = fold_.get(), next = std::move(options->observer)](
+                          std::size_t n, double t, const Eigen::Ref<const Eigen::VectorXd>& y) {
+    fold->See(n, t, y);
+    return next ? next(n, t, y) : ObserverAction::kContinue;
+  };
+  return true;
 }
 
 double GridError::MaxOnThisThread(const Solution& solution, std::size_t count, double start) const {
@@ -130,15 +233,24 @@ double GridError::MaxOnThisThread(const Solution& solution, std::size_t count, d
   Eigen::MatrixXd exact(solution.y.rows(), static_cast<Eigen::Index>(std::min(piece, count)));
   double max_error = start;
   for (std::size_t begin = 0; begin < count; begin += piece) {
-    const std::size_t columns = std::min(piece, count - begin);
-    grid(solution.t.data() + begin, columns, exact.leftCols(static_cast<Eigen::Index>(columns)));
-    for (std::size_t j = 0; j < columns; ++j) {
-      const auto n = static_cast<Eigen::Index>(begin + j);
-      max_error = std::max(
-          max_error, (solution.y.col(n) - exact.col(static_cast<Eigen::Index>(j))).cwiseAbs().maxCoeff());
-    }
+    const auto columns = static_cast<Eigen::Index>(std::min(piece, count - begin));
+    max_error = FoldPiece(grid, solution.t.data() + begin,
+                          solution.y.middleCols(static_cast<Eigen::Index>(begin), columns), &exact, max_error);
   }
   return max_error;
+}
+
+bool StoreOnlyReportedPoints(const Problem& problem, GridError* grid_error, SolverOptions* options) {
+  if (options->adaptive) return false;
+  const std::size_t steps = NumSteps(problem, *options);
+  if (steps <= 1) return false;  // nothing to leave out, or options the solve refuses
+  if (grid_error && !grid_error->FoldDuringSolve(problem, options)) return false;
+  options->output_every = steps;
+  return true;
+}
+
+std::size_t PointsKept(std::size_t steps, std::size_t every) {
+  return steps / every + 1 + (steps % every != 0);
 }
 
 }  // namespace frode::cli

@@ -15,6 +15,14 @@
 // t_0, t_1, ..., the order of the per-point loop before (an evaluator's history can
 // matter in the last bits, problem_catalog.h), and the reduction after the solve is the
 // serial one.
+//
+// Without a written trajectory (no --out) the solve need not store y at all: where no
+// worker runs, the mesh is fixed and the CLI asks the library for t_0 and t_N only
+// (StoreOnlyReportedPoints), GridError folds the maximum during the solve from the
+// observer instead: the points the user's output_every keeps are copied into a piece of
+// the size the serial pass uses and each full piece is evaluated and folded, in the
+// serial pass's order (t_N first, then t_0, t_1, ...), with the same code. Heat with
+// nx = 10^4 and 2^12 steps then never touches y's 328 MB.
 
 #include <atomic>
 #include <cstddef>
@@ -61,13 +69,30 @@ class GridError {
   // (y.col(n) - exact(t_n)).cwiseAbs().maxCoeff() for every n < solution.t.size() - 1
   // (the last point is the caller's error_final). Uses the worker's values where
   // solution.t is the planned mesh, bit for bit; otherwise (an adaptive mesh, a solve that
-  // stopped early) evaluates on the calling thread.
+  // stopped early) evaluates on the calling thread; after FoldDuringSolve, the fold's
+  // maximum (the solution's points are not read).
   double Max(const Solution& solution, double start);
+
+  // Before the solve, for a solve whose trajectory nobody reads: where no worker runs and
+  // the mesh is fixed, installs an observer on *options (chained before one already set)
+  // that folds the grid error of every point options->output_every keeps as the solve
+  // computes it, and returns true: the caller may then let the solve store only its last
+  // point (StoreOnlyReportedPoints). Max then gives what it would have given for the
+  // stored solution, bit for bit for a solve that reaches t_N; a solve that fails or is
+  // stopped is folded over the steps it computed (its last one excluded, as always), with
+  // t_N evaluated first unless it ends within the first piece (~2 MiB of values): near
+  // zeros of an oscillating E that can move the last bits (problem_catalog.h). The
+  // observer never throws: an exception of the exact solution is rethrown by Max.
+  // `problem` must outlive the solve (the observer reads its mesh when its first piece is
+  // full).
+  bool FoldDuringSolve(const Problem& problem, SolverOptions* options);
 
   // Whether a worker was started (for the tests of the CLI's own code paths).
   bool threaded() const { return worker_.valid(); }
 
  private:
+  class Fold;  // the observer's state (grid_error.cc)
+
   double MaxOnThisThread(const Solution& solution, std::size_t count, double start) const;
 
   const CatalogProblem& catalog_;
@@ -76,7 +101,23 @@ class GridError {
   Eigen::MatrixXd planned_exact_;    // its exact values, column n at planned_t_[n]
   std::atomic<std::size_t> needed_;  // columns the worker still has to reach
   std::future<void> worker_;
+  std::unique_ptr<Fold> fold_;
 };
+
+// The options `frode solve` hands the library when it writes no trajectory (no --out):
+// on a fixed mesh the solve stores only t_0 and t_N (options->output_every = N; a failed
+// or stopped solve also its last computed step, solvers/options.h), which is all the JSON
+// and the text output print, with the grid error, if any (grid_error may be null), folded
+// during the solve. Unchanged: adaptive solves, which keep every point while stepping
+// anyway, and a grid error whose worker compares against every stored point (small
+// grids, d N <= kMaxPrecomputedValues). Returns whether the options were changed.
+bool StoreOnlyReportedPoints(const Problem& problem, GridError* grid_error,
+                             SolverOptions* options);
+
+// The points a solve with output_every = `every` keeps after computing steps 0..`steps`:
+// every every-th and the last (what `frode solve` says it kept when the library kept
+// fewer).
+std::size_t PointsKept(std::size_t steps, std::size_t every);
 
 }  // namespace frode::cli
 

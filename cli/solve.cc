@@ -178,6 +178,11 @@ int RunSolve(const SolveArgs& a) {
                                                                                  : GridErrorThread::kAuto;
     grid_error.emplace(*catalog, catalog->problem, options, thread);
   }
+  // Without --out nothing reads the trajectory (--json and the text print its last point):
+  // the solve stores t_0 and t_N only, the grid error folded as it goes (heat with 10^4
+  // components and 2^12 steps: 328 MB of y never touched, docs/performance.md).
+  const bool stores_last_only =
+      !a.out_given && StoreOnlyReportedPoints(catalog->problem, grid_error ? &*grid_error : nullptr, &options);
   Solution solution;
   {
     ScopedActivity activity("solving '" + a.problem + "' (" +
@@ -298,7 +303,10 @@ int RunSolve(const SolveArgs& a) {
   if (!solution.IsUsable()) {
     const std::string message =
         a.file.loaded ? NameStatesInMessage(*a.file.loaded, solution.message) : solution.message;
-    Fail(cmd, message + " (" + std::to_string(solution.t.size()) + " points kept" +
+    // The points the user's --output-every keeps, whether or not the solve stored them.
+    const std::size_t kept =
+        stores_last_only ? PointsKept(solution.stats.steps, a.output_every) : solution.t.size();
+    Fail(cmd, message + " (" + std::to_string(kept) + " points kept" +
                   (csv_written ? " in " + a.out_csv : "") + ")", kExitFailure);
     return kExitFailure;
   }
