@@ -205,11 +205,13 @@ double GridError::Max(const Solution& solution, double start) {
   return MaxOnThisThread(solution, count, start);
 }
 
-bool GridError::FoldDuringSolve(const Problem& problem, SolverOptions* options) {
+bool GridError::FoldDuringSolve(const Problem& problem, SolverOptions* options, std::size_t fold_from) {
   if (threaded() || options->adaptive) return false;
   const std::size_t steps = NumSteps(problem, *options);
   const std::size_t every = options->output_every;
   if (steps == 0 || every == 0) return false;  // options the solve refuses
+  const auto d = static_cast<std::size_t>(std::max(1, problem.dimension()));
+  if (steps / every < fold_from / d) return false;  // at most fold_from values: stored
   // t_N from the mesh the solve builds, once the solve has accepted the options: planning it
   // here could build a mesh of any size for a solve that is then refused.
   auto planned_last = [&problem, mesh_options = *options, steps] {
@@ -240,11 +242,12 @@ double GridError::MaxOnThisThread(const Solution& solution, std::size_t count, d
   return max_error;
 }
 
-bool StoreOnlyReportedPoints(const Problem& problem, GridError* grid_error, SolverOptions* options) {
+bool StoreOnlyReportedPoints(const Problem& problem, GridError* grid_error, SolverOptions* options,
+                             std::size_t fold_from) {
   if (options->adaptive) return false;
   const std::size_t steps = NumSteps(problem, *options);
   if (steps <= 1) return false;  // nothing to leave out, or options the solve refuses
-  if (grid_error && !grid_error->FoldDuringSolve(problem, options)) return false;
+  if (grid_error && !grid_error->FoldDuringSolve(problem, options, fold_from)) return false;
   options->output_every = steps;
   return true;
 }

@@ -16,13 +16,16 @@
 // matter in the last bits, problem_catalog.h), and the reduction after the solve is the
 // serial one.
 //
-// Without a written trajectory (no --out) the solve need not store y at all: where no
-// worker runs, the mesh is fixed and the CLI asks the library for t_0 and t_N only
-// (StoreOnlyReportedPoints), GridError folds the maximum during the solve from the
-// observer instead: the points the user's output_every keeps are copied into a piece of
-// the size the serial pass uses and each full piece is evaluated and folded, in the
-// serial pass's order (t_N first, then t_0, t_1, ...), with the same code. Heat with
-// nx = 10^4 and 2^12 steps then never touches y's 328 MB.
+// Without a written trajectory (no --out) the solve need not store y at all. Where the
+// grid is too large for the worker (more than kMaxPrecomputedValues values, heat with
+// nx = 10^4 and 2^12 steps: 328 MB of y) and the mesh is fixed, the CLI asks the library
+// for t_0 and t_N only (StoreOnlyReportedPoints) and GridError folds the maximum during the
+// solve from the observer: the points the user's output_every keeps are copied into a
+// piece of the size the serial pass uses, and each full piece is evaluated and folded with
+// the serial pass's code, in its order (t_N first, then t_0, t_1, ...). Smaller grids keep
+// y (at most 16 MiB) and their pass after the solve, threaded or not: their page work is
+// small, and the solve's stats.seconds stays the solve's own (the cold-start figures read
+// it, bench/cold_start.sh), where a fold would add the exact evaluations to it.
 
 #include <atomic>
 #include <cstddef>
@@ -73,19 +76,21 @@ class GridError {
   // maximum (the solution's points are not read).
   double Max(const Solution& solution, double start);
 
-  // Before the solve, for a solve whose trajectory nobody reads: where no worker runs and
-  // the mesh is fixed, installs an observer on *options (chained before one already set)
-  // that folds the grid error of every point options->output_every keeps as the solve
-  // computes it, and returns true: the caller may then let the solve store only its last
-  // point (StoreOnlyReportedPoints). Max then gives what it would have given for the
+  // Before the solve, for a solve whose trajectory nobody reads: where no worker runs, the
+  // mesh is fixed and the points options->output_every keeps hold more than `fold_from`
+  // values (d x points; the tests pass a small one), installs an observer on *options
+  // (chained before one already set) that folds the grid error of every kept point as the
+  // solve computes it, and returns true: the caller may then let the solve store only its
+  // last point (StoreOnlyReportedPoints). Max then gives what it would have given for the
   // stored solution, bit for bit for a solve that reaches t_N; a solve that fails or is
   // stopped is folded over the steps it computed (its last one excluded, as always), with
   // t_N evaluated first unless it ends within the first piece (~2 MiB of values): near
   // zeros of an oscillating E that can move the last bits (problem_catalog.h). The
   // observer never throws: an exception of the exact solution is rethrown by Max.
   // `problem` must outlive the solve (the observer reads its mesh when its first piece is
-  // full).
-  bool FoldDuringSolve(const Problem& problem, SolverOptions* options);
+  // full). Solution::stats.seconds then includes the fold's exact evaluations.
+  bool FoldDuringSolve(const Problem& problem, SolverOptions* options,
+                       std::size_t fold_from = kMaxPrecomputedValues);
 
   // Whether a worker was started (for the tests of the CLI's own code paths).
   bool threaded() const { return worker_.valid(); }
@@ -107,12 +112,13 @@ class GridError {
 // The options `frode solve` hands the library when it writes no trajectory (no --out):
 // on a fixed mesh the solve stores only t_0 and t_N (options->output_every = N; a failed
 // or stopped solve also its last computed step, solvers/options.h), which is all the JSON
-// and the text output print, with the grid error, if any (grid_error may be null), folded
-// during the solve. Unchanged: adaptive solves, which keep every point while stepping
-// anyway, and a grid error whose worker compares against every stored point (small
-// grids, d N <= kMaxPrecomputedValues). Returns whether the options were changed.
-bool StoreOnlyReportedPoints(const Problem& problem, GridError* grid_error,
-                             SolverOptions* options);
+// and the text output print, where no grid error needs the points (grid_error is null) or
+// GridError::FoldDuringSolve(problem, options, fold_from) takes them during the solve.
+// Unchanged: adaptive solves, which keep every point while stepping anyway, and grid
+// errors FoldDuringSolve declines (a worker's, or a small grid's pass after the solve).
+// Returns whether the options were changed.
+bool StoreOnlyReportedPoints(const Problem& problem, GridError* grid_error, SolverOptions* options,
+                             std::size_t fold_from = GridError::kMaxPrecomputedValues);
 
 // The points a solve with output_every = `every` keeps after computing steps 0..`steps`:
 // every every-th and the last (what `frode solve` says it kept when the library kept

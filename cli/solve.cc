@@ -53,6 +53,7 @@ struct SolveArgs {
   bool no_error_max = false;
   std::string error_max_thread = "auto";
   std::size_t output_every = 1;  // --output-every
+  std::size_t fold_from = GridError::kMaxPrecomputedValues;  // --error-max-fold-from (tests)
   bool out_given = false;   // --out '' is refused, not taken as "no file"
   bool plot_given = false;
   ProblemFileArgs file;     // --problem-file, --param
@@ -179,10 +180,11 @@ int RunSolve(const SolveArgs& a) {
     grid_error.emplace(*catalog, catalog->problem, options, thread);
   }
   // Without --out nothing reads the trajectory (--json and the text print its last point):
-  // the solve stores t_0 and t_N only, the grid error folded as it goes (heat with 10^4
-  // components and 2^12 steps: 328 MB of y never touched, docs/performance.md).
+  // the solve stores t_0 and t_N only, a large grid's error folded as it goes (heat with
+  // 10^4 components and 2^12 steps: 328 MB of y never touched, docs/performance.md).
   const bool stores_last_only =
-      !a.out_given && StoreOnlyReportedPoints(catalog->problem, grid_error ? &*grid_error : nullptr, &options);
+      !a.out_given &&
+      StoreOnlyReportedPoints(catalog->problem, grid_error ? &*grid_error : nullptr, &options, a.fold_from);
   Solution solution;
   {
     ScopedActivity activity("solving '" + a.problem + "' (" +
@@ -378,6 +380,11 @@ CommandAction SetupSolve(CLI::App& app) {
                   "(wherever safe), off (after the solve); the same values in every mode")
       ->check(CLI::IsMember({"auto", "on", "off"}))
       ->default_str("auto");
+  // Hidden, for the tests of the fold's code path on small grids (cli/grid_error.h).
+  sub->add_option("--error-max-fold-from", args->fold_from,
+                  "Without --out, fold error_max during the solve on grids of more than this "
+                  "many values (d x kept points)")
+      ->group("");
   return [args, out, plot, sub] {
     args->out_given = out->count() > 0;
     args->plot_given = plot->count() > 0;

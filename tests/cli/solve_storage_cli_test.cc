@@ -1,8 +1,8 @@
 // `frode solve` without --out stores only the points it reports (t_0 and t_N, or the last
-// computed step of a failed run) and folds error_max during the solve
-// (cli/grid_error.h, StoreOnlyReportedPoints, issue 21): everything it prints is what the
-// run that stores every point (--out) prints, error_max to the last bit, and the library's
-// plan holds no trajectory.
+// computed step of a failed run) and, on grids above 2^21 values, folds error_max during
+// the solve (cli/grid_error.h, StoreOnlyReportedPoints, issue 21): everything it prints is
+// what the run that stores every point (--out) prints, error_max to the last bit, and the
+// library's plan holds no trajectory.
 #include <cstdlib>
 #include <fstream>
 #include <regex>
@@ -27,21 +27,30 @@ nlohmann::json WithoutTimes(const std::string& out) {
   return j;
 }
 
-// Runs `args` with and without --out and expects the same exit code and JSON.
+// The fold of error_max during the solve, which frode solve uses without --out on grids
+// above 2^21 values, forced on the small grids of these tests.
+const std::string kFold = " --error-max-fold-from 0";
+
+// Runs `args` with --out (every point stored), without it (a small grid: every point
+// stored, or only the last with --no-error-max) and without it with the fold forced (only
+// the last point stored), and expects the same exit code and JSON from all three.
 void ExpectSameWithAndWithoutOut(const std::string& args, int exit_code) {
   const auto dir = ScratchDir("solve-storage");
   const std::string csv = (dir / "out.csv").string();
   const auto stored = RunFrode("solve " + args + " --json --quiet --out " + csv);
-  const auto streamed = RunFrode("solve " + args + " --json --quiet");
   ASSERT_EQ(stored.exit_code, exit_code) << args << "\n" << stored.err;
-  ASSERT_EQ(streamed.exit_code, exit_code) << args << "\n" << streamed.err;
-  const nlohmann::json s = WithoutTimes(stored.out), t = WithoutTimes(streamed.out);
-  ASSERT_TRUE(t.contains("error_max")) << args;
-  // error_max bit for bit (EXPECT_EQ on doubles is exact), then every other field.
-  EXPECT_EQ(t["error_max"].get<double>(), s["error_max"].get<double>()) << args;
-  EXPECT_EQ(t, s) << args;
-  // The failure message names the same number of kept points; only --out's file differs.
-  EXPECT_EQ(streamed.err, std::regex_replace(stored.err, std::regex(" in " + csv), "")) << args;
+  const nlohmann::json s = WithoutTimes(stored.out);
+  for (const std::string& flags : {std::string(), kFold}) {
+    const auto r = RunFrode("solve " + args + flags + " --json --quiet");
+    ASSERT_EQ(r.exit_code, exit_code) << args << flags << "\n" << r.err;
+    const nlohmann::json t = WithoutTimes(r.out);
+    ASSERT_TRUE(t.contains("error_max")) << args;
+    // error_max bit for bit (EXPECT_EQ on doubles is exact), then every other field.
+    EXPECT_EQ(t["error_max"].get<double>(), s["error_max"].get<double>()) << args << flags;
+    EXPECT_EQ(t, s) << args << flags;
+    // A failure names the same number of kept points; only --out's file differs.
+    EXPECT_EQ(r.err, std::regex_replace(stored.err, std::regex(" in " + csv), "")) << args << flags;
+  }
 }
 
 TEST(SolveCliStorage, HeatPrintsTheSameWithoutOut) {
@@ -111,23 +120,25 @@ double PlannedMiB(const std::string& args) {
   return m.empty() ? 0.0 : std::strtod(m[1].str().c_str(), nullptr);
 }
 
-// Without --out the solve is planned without y: 257 x 200 doubles (0.39 MiB) less, all
-// but the 5 columns kept (t_0, t_N and the scratch); and it runs under a memory limit that
-// refuses the run storing every point.
+// Without --out and with the fold (or no grid error) the solve is planned without y:
+// 257 x 200 doubles (0.39 MiB) less, all but the 5 columns kept (t_0, t_N and the
+// scratch), and it runs under a memory limit that refuses the run storing every point. A
+// small grid's error by default keeps y and its pass after the solve.
 TEST(SolveCliStorage, WithoutOutTheTrajectoryIsNotStored) {
   const auto dir = ScratchDir("solve-storage-memory");
   const std::string out = " --out " + (dir / "out.csv").string();
   const double stored = PlannedMiB(kHeat + out);
-  const double streamed = PlannedMiB(kHeat);
   const double y_mib = 257.0 * 200.0 * 8.0 / (1 << 20);
-  EXPECT_NEAR(stored - streamed, y_mib - 5.0 * 200.0 * 8.0 / (1 << 20), 0.011) << stored << " " << streamed;
+  const double kept_mib = 5.0 * 200.0 * 8.0 / (1 << 20);
+  EXPECT_NEAR(stored - PlannedMiB(kHeat + kFold), y_mib - kept_mib, 0.011) << stored;
+  EXPECT_NEAR(stored - PlannedMiB(kHeat + " --no-error-max"), y_mib - kept_mib, 0.011) << stored;
+  EXPECT_EQ(PlannedMiB(kHeat), stored);
   const std::string limit = " --memory-limit " + std::to_string((stored - y_mib / 2) * (1 << 20));
-  const auto fits = RunFrode("solve " + kHeat + limit + " --json --quiet");
+  const auto fits = RunFrode("solve " + kHeat + kFold + limit + " --json --quiet");
   EXPECT_EQ(fits.exit_code, 0) << fits.err;
   const auto refused = RunFrode("solve " + kHeat + limit + out + " --json --quiet");
   EXPECT_EQ(refused.exit_code, 2) << refused.err;
   EXPECT_EQ(nlohmann::json::parse(refused.out)["status"], "insufficient_memory");
-  // --no-error-max and the text output store only the last point too.
   EXPECT_EQ(RunFrode("solve " + kHeat + limit + " --quiet --no-error-max").exit_code, 0);
 }
 
@@ -135,7 +146,7 @@ TEST(SolveCliStorage, WithoutOutTheTrajectoryIsNotStored) {
 TEST(SolveCliStorage, TextOutputIsTheSameWithoutOut) {
   const auto dir = ScratchDir("solve-storage-text");
   const auto stored = RunFrode("solve " + kHeat + " --quiet --out " + (dir / "out.csv").string());
-  const auto streamed = RunFrode("solve " + kHeat + " --quiet");
+  const auto streamed = RunFrode("solve " + kHeat + kFold + " --quiet");
   ASSERT_EQ(stored.exit_code, 0) << stored.err;
   ASSERT_EQ(streamed.exit_code, 0) << streamed.err;
   const std::regex varying("(stats|wrote) .*\n");
