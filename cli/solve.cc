@@ -365,7 +365,8 @@ CommandAction SetupSolve(CLI::App& app) {
   sub->add_option("--output-every", args->output_every,
                   "Keep every K-th step and the last (SolverOptions::output_every): --out, "
                   "--json and error_max hold only those points, and a fixed-mesh solve stores "
-                  "only them (d x N/K doubles instead of d x N)")
+                  "only them (d x N/K doubles instead of d x N; without --out only t_0 and "
+                  "t_N, unless a small grid's error_max reads them after the solve)")
       ->check(CLI::Range(std::size_t{1}, std::numeric_limits<std::size_t>::max()))
       ->capture_default_str();
   sub->add_flag("--json", args->json, "Print a JSON summary on stdout");
