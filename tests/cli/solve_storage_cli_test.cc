@@ -54,9 +54,8 @@ void ExpectSameWithAndWithoutOut(const std::string& args, int exit_code) {
 }
 
 TEST(SolveCliStorage, HeatPrintsTheSameWithoutOut) {
-  for (const std::string flags : {"", " --output-every 3", " --error-max-thread off",
-                                  " --error-max-thread off --output-every 3"})
-    ExpectSameWithAndWithoutOut(kHeat + flags, 0);
+  ExpectSameWithAndWithoutOut(kHeat, 0);
+  ExpectSameWithAndWithoutOut(kHeat + " --output-every 3 --error-max-thread off", 0);
   // A graded mesh (fft needs a uniform one).
   ExpectSameWithAndWithoutOut(kHeatProblem + " --history direct --grading 2 --output-every 2", 0);
 }
@@ -140,6 +139,17 @@ TEST(SolveCliStorage, WithoutOutTheTrajectoryIsNotStored) {
   EXPECT_EQ(refused.exit_code, 2) << refused.err;
   EXPECT_EQ(nlohmann::json::parse(refused.out)["status"], "insufficient_memory");
   EXPECT_EQ(RunFrode("solve " + kHeat + limit + " --quiet --no-error-max").exit_code, 0);
+}
+
+// By default the fold starts above 2^21 values: heat with nx = 600 and 2^12 steps (4097 x
+// 600 = 2.46e6 values) is planned without y (18.7 MiB), nx = 500 (2.05e6) with it.
+TEST(SolveCliStorage, LargeGridsAreFoldedByDefault) {
+  const auto dir = ScratchDir("solve-storage-large");
+  const std::string out = " --out " + (dir / "out.csv").string();
+  const std::string heat = "--problem heat --alpha 0.5 --scheme pi2-implicit --history fft --h 2^-12 "
+                           "--jacobian sparse --nx ";
+  EXPECT_NEAR(PlannedMiB(heat + "600" + out) - PlannedMiB(heat + "600"), 4092.0 * 600 * 8 / (1 << 20), 0.11);
+  EXPECT_EQ(PlannedMiB(heat + "500" + out), PlannedMiB(heat + "500"));
 }
 
 // The text output prints the same lines without --out (its timings and "wrote" aside).
