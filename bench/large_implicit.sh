@@ -4,8 +4,8 @@
 #   1. heat, nx = 10^4, N = 2^12, pi2-implicit + fft, Newton + KLU (`frode solve`), with
 #      frode's own Newton loop (--nonlinear newton, the default) and with KINSOL
 #      (--nonlinear kinsol, the reference: the same binary in the same minutes), and with
-#      frode's loop keeping every 64th point (--output-every 64: y of 68 points stored
-#      instead of 4097, 315 MB less to touch; the default keeps every point);
+#      frode's loop keeping every 64th point (--output-every 64: error_max over 66 points;
+#      without --out every variant stores only t_0 and t_N, docs/performance.md);
 #   2. the 2D reaction-diffusion example D^0.7 u = Laplace(u) - u^3, 100 x 100, L1,
 #      h = 0.01, T = 1 (examples/reaction_diffusion.cc, built in-tree as
 #      bench/reaction_diffusion_example).
