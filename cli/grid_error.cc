@@ -237,7 +237,8 @@ double GridError::MaxOnThisThread(const Solution& solution, std::size_t count, d
   for (std::size_t begin = 0; begin < count; begin += piece) {
     const auto columns = static_cast<Eigen::Index>(std::min(piece, count - begin));
     max_error = FoldPiece(grid, solution.t.data() + begin,
-                          solution.y.middleCols(static_cast<Eigen::Index>(begin), columns), &exact, max_error);
+                          solution.y.middleCols(static_cast<Eigen::Index>(begin), columns), &exact,
+                          max_error);
   }
   return max_error;
 }

@@ -17,7 +17,8 @@
 namespace frode::testing {
 namespace {
 
-const std::string kHeatProblem = "--problem heat --nx 200 --alpha 0.5 --scheme pi2-implicit --h 2^-8 --jacobian sparse";
+const std::string kHeatProblem =
+    "--problem heat --nx 200 --alpha 0.5 --scheme pi2-implicit --h 2^-8 --jacobian sparse";
 const std::string kHeat = kHeatProblem + " --history fft";
 
 // The JSON without its timings, which are the only fields two runs may differ in.
