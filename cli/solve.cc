@@ -53,6 +53,7 @@ struct SolveArgs {
   bool no_error_max = false;
   std::string error_max_thread = "auto";
   std::size_t output_every = 1;  // --output-every
+  std::size_t fold_from = GridError::kMaxPrecomputedValues;  // --error-max-fold-from (tests)
   bool out_given = false;   // --out '' is refused, not taken as "no file"
   bool plot_given = false;
   ProblemFileArgs file;     // --problem-file, --param
@@ -178,6 +179,12 @@ int RunSolve(const SolveArgs& a) {
                                                                                  : GridErrorThread::kAuto;
     grid_error.emplace(*catalog, catalog->problem, options, thread);
   }
+  // Without --out nothing reads the trajectory (--json and the text print its last point):
+  // the solve stores t_0 and t_N only, a large grid's error folded as it goes (heat with
+  // 10^4 components and 2^12 steps: 328 MB of y never touched, docs/performance.md).
+  const bool stores_last_only =
+      !a.out_given &&
+      StoreOnlyReportedPoints(catalog->problem, grid_error ? &*grid_error : nullptr, &options, a.fold_from);
   Solution solution;
   {
     ScopedActivity activity("solving '" + a.problem + "' (" +
@@ -298,7 +305,10 @@ int RunSolve(const SolveArgs& a) {
   if (!solution.IsUsable()) {
     const std::string message =
         a.file.loaded ? NameStatesInMessage(*a.file.loaded, solution.message) : solution.message;
-    Fail(cmd, message + " (" + std::to_string(solution.t.size()) + " points kept" +
+    // The points the user's --output-every keeps, whether or not the solve stored them.
+    const std::size_t kept =
+        stores_last_only ? PointsKept(solution.stats.steps, a.output_every) : solution.t.size();
+    Fail(cmd, message + " (" + std::to_string(kept) + " points kept" +
                   (csv_written ? " in " + a.out_csv : "") + ")", kExitFailure);
     return kExitFailure;
   }
@@ -355,7 +365,8 @@ CommandAction SetupSolve(CLI::App& app) {
   sub->add_option("--output-every", args->output_every,
                   "Keep every K-th step and the last (SolverOptions::output_every): --out, "
                   "--json and error_max hold only those points, and a fixed-mesh solve stores "
-                  "only them (d x N/K doubles instead of d x N)")
+                  "only them (d x N/K doubles instead of d x N; without --out only t_0 and "
+                  "t_N, unless a small grid's error_max reads them after the solve)")
       ->check(CLI::Range(std::size_t{1}, std::numeric_limits<std::size_t>::max()))
       ->capture_default_str();
   sub->add_flag("--json", args->json, "Print a JSON summary on stdout");
@@ -370,6 +381,11 @@ CommandAction SetupSolve(CLI::App& app) {
                   "(wherever safe), off (after the solve); the same values in every mode")
       ->check(CLI::IsMember({"auto", "on", "off"}))
       ->default_str("auto");
+  // Hidden, for the tests of the fold's code path on small grids (cli/grid_error.h).
+  sub->add_option("--error-max-fold-from", args->fold_from,
+                  "Without --out, fold error_max during the solve on grids of more than this "
+                  "many values (d x kept points)")
+      ->group("");
   return [args, out, plot, sub] {
     args->out_given = out->count() > 0;
     args->plot_given = plot->count() > 0;
