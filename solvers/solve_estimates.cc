@@ -28,9 +28,10 @@ double NewtonBytes(const NewtonJacobianPlan& plan, double d) {
       return (plan.dense_analytic ? 2.0 : 1.0) * dense_matrix;
     case Kind::kSparse: {
       // J_f as the callback left it, I - diag(mu) J_f's pattern and values, KINSOL's copy and
-      // SUNSparseMatrix, and KLU's factors.
+      // SUNSparseMatrix, and KLU's factors twice: the modified Newton loop solves with its
+      // own copy of them (solvers/nonlinear/klu_factors.h) and keeps KLU's to refactor.
       const double newton = plan.nonzeros + d;
-      return kSparseEntryBytes * (plan.nonzeros + 3.0 * newton + kKluFillFactor * newton) +
+      return kSparseEntryBytes * (plan.nonzeros + 3.0 * newton + 2.0 * kKluFillFactor * newton) +
              (plan.dense_analytic ? dense_matrix : 0.0);
     }
   }

@@ -6,6 +6,8 @@ file(GLOB_RECURSE FRODE_SOLVERS_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_D
 # MPFR (through FrodeDeps::MPC) for the weight-accuracy references (weights_mpfr_test.cc).
 frode_add_test(NAME frode_solvers_tests SOURCES ${FRODE_SOLVERS_TESTS}
                LIBS frode::solvers frode::verification FrodeDeps::MPC)
+# KLU itself for klu_factors_test.cc, which checks frode's solve against klu_solve.
+target_link_libraries(frode_solvers_tests PRIVATE SUNDIALS::KLU)
 
 file(GLOB_RECURSE FRODE_SPECIAL_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/special/*_test.cc)
 frode_add_test(NAME frode_special_tests SOURCES ${FRODE_SPECIAL_TESTS} LIBS frode::special)

@@ -14,6 +14,7 @@
 #include <klu.h>
 
 #include "frode/solvers/nonlinear/kinsol_newton.h"
+#include "frode/solvers/nonlinear/klu_factors.h"
 
 namespace frode {
 namespace {
@@ -37,7 +38,8 @@ const double kPivotLimit = std::pow(std::numeric_limits<double>::epsilon(), 2.0 
 // KLU on an Eigen CSC matrix (int indices, as KLU's int interface takes them), ordered by
 // AMD like the KINSOL path (kinsol_newton.cc): the symbolic analysis is redone only when
 // the pattern changes, and the values factored last are kept to recognise an unchanged
-// matrix.
+// matrix. Every factorization is copied into KluFactors, which solves ~1.5x faster than
+// klu_solve (klu_factors.h); klu_solve remains for factors whose reciprocals overflow.
 class KluFactorization {
  public:
   KluFactorization() {
@@ -58,8 +60,12 @@ class KluFactorization {
   bool Factor(const Eigen::SparseMatrix<double>& a);
   // b <- a^{-1} b with the factorization held.
   bool Solve(Eigen::VectorXd& b) {
-    return numeric_ && klu_solve(symbolic_, numeric_, static_cast<int>(b.size()), 1, b.data(),
-                                 &common_) == 1;
+    if (!numeric_) return false;
+    if (!extracted_)
+      return klu_solve(symbolic_, numeric_, static_cast<int>(b.size()), 1, b.data(),
+                       &common_) == 1;
+    factors_.Solve(b.data());
+    return true;
   }
 
  private:
@@ -73,6 +79,7 @@ class KluFactorization {
   void FreeNumeric() {
     if (numeric_) klu_free_numeric(&numeric_, &common_);
     numeric_ = nullptr;
+    extracted_ = false;
   }
   void Free() {
     FreeNumeric();
@@ -91,6 +98,8 @@ class KluFactorization {
   klu_common common_;
   klu_symbolic* symbolic_ = nullptr;
   klu_numeric* numeric_ = nullptr;
+  KluFactors factors_;      // numeric_'s factors, for Solve()
+  bool extracted_ = false;  // factors_ holds numeric_
   std::vector<int> colptr_;  // the pattern symbolic_ was computed for
   std::vector<int> rowval_;
   std::vector<double> values_;  // the values numeric_ factors
@@ -115,6 +124,7 @@ bool KluFactorization::Factor(const Eigen::SparseMatrix<double>& a) {
   }
   if (!numeric_) numeric_ = klu_factor(p, i, x, symbolic_, &common_);
   if (!numeric_) return false;
+  extracted_ = factors_.Extract(symbolic_, numeric_, &common_);
   values_.assign(x, x + nnz);
   return true;
 }
