@@ -30,3 +30,6 @@ target_link_libraries(reaction_diffusion_example PRIVATE frode_solvers frode_spe
 add_executable(automobile_work_precision automobile_work_precision.cc)
 target_link_libraries(automobile_work_precision PRIVATE frode_models)
 frode_set_warnings(automobile_work_precision)
+
+# KLU's solve against frode's copy of its factors (issue 21): calls KLU directly.
+target_link_libraries(klu_solve_bench PRIVATE SUNDIALS::KLU)

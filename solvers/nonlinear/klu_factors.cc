@@ -2,16 +2,18 @@
 
 #include "frode/solvers/nonlinear/klu_factors.h"
 
-#include <algorithm>
 #include <cmath>
 
 namespace frode {
 namespace {
 
-// Removes the entries on the diagonal from n compressed columns, in place (entries keep
-// their order; a column's kept entries only move left). *diagonal, if given, gets them.
-void TakeDiagonal(int n, std::vector<int>& start, std::vector<int>& row,
-                  std::vector<double>& value, std::vector<double>* diagonal) {
+// Moves the entries in row j (the diagonal) and row j + step out of every column j of n
+// compressed columns, in place (kept entries only move left, in their order), into
+// (*diagonal)[j] and neighbour[j] (0 where absent). diagonal may be null (L's unit one).
+void SplitColumns(int n, int step, std::vector<int>& start, std::vector<int>& row,
+                  std::vector<double>& value, std::vector<double>* diagonal,
+                  std::vector<double>& neighbour) {
+  neighbour.assign(n, 0.0);
   int kept = 0;
   int begin = start[0];
   for (int j = 0; j < n; ++j) {
@@ -20,6 +22,8 @@ void TakeDiagonal(int n, std::vector<int>& start, std::vector<int>& row,
     for (int q = begin; q < end; ++q) {
       if (row[q] == j) {
         if (diagonal) (*diagonal)[j] = value[q];
+      } else if (row[q] == j + step) {
+        neighbour[j] = value[q];
       } else {
         row[kept] = row[q];
         value[kept++] = value[q];
@@ -42,18 +46,24 @@ bool Invert(std::vector<double>& v) {
   return finite;
 }
 
-// x[i] -= a_ij x_j over the entries of column j.
-inline void SubtractColumn(const std::vector<int>& start, const std::vector<int>& row,
-                           const std::vector<double>& value, int j, double xj, double* x) {
-  for (int q = start[j]; q < start[j + 1]; ++q) x[row[q]] -= value[q] * xj;
-}
-
 template <typename T>
 std::size_t CapacityBytes(const std::vector<T>& v) {
   return v.capacity() * sizeof(T);
 }
 
 }  // namespace
+
+void KluFactors::Columns::Resize(int n, int entries) {
+  start.resize(n + 1);
+  // klu_extract skips a factor when one of its arrays is null: never pass an empty
+  // vector's data (F has no entries with a single block).
+  row.resize(entries + 1);
+  value.resize(entries + 1);
+}
+
+std::size_t KluFactors::Columns::Bytes() const {
+  return CapacityBytes(start) + CapacityBytes(row) + CapacityBytes(value);
+}
 
 bool KluFactors::Extract(klu_symbolic* symbolic, klu_numeric* numeric, klu_common* common) {
   n_ = 0;
@@ -62,26 +72,19 @@ bool KluFactors::Extract(klu_symbolic* symbolic, klu_numeric* numeric, klu_commo
   row_of_.resize(n);
   column_of_.resize(n);
   inv_row_scale_.resize(n);
-  lower_start_.resize(n + 1);
-  lower_row_.resize(numeric->lnz);
-  lower_value_.resize(numeric->lnz);
-  upper_start_.resize(n + 1);
-  upper_row_.resize(numeric->unz);
-  upper_value_.resize(numeric->unz);
+  lower_.Resize(n, numeric->lnz);
+  upper_.Resize(n, numeric->unz);
+  off_.Resize(n, numeric->nzoff);
   inv_diag_.resize(n);
-  off_start_.resize(n + 1);
-  // klu_extract skips F when one of its arrays is null: never pass an empty vector's data.
-  off_row_.resize(numeric->nzoff + 1);
-  off_value_.resize(numeric->nzoff + 1);
   work_.resize(n);
-  if (klu_extract(numeric, symbolic, lower_start_.data(), lower_row_.data(),
-                  lower_value_.data(), upper_start_.data(), upper_row_.data(),
-                  upper_value_.data(), off_start_.data(), off_row_.data(), off_value_.data(),
+  if (klu_extract(numeric, symbolic, lower_.start.data(), lower_.row.data(),
+                  lower_.value.data(), upper_.start.data(), upper_.row.data(),
+                  upper_.value.data(), off_.start.data(), off_.row.data(), off_.value.data(),
                   row_of_.data(), column_of_.data(), inv_row_scale_.data(), block_start_.data(),
                   common) != 1)
     return false;
-  TakeDiagonal(n, lower_start_, lower_row_, lower_value_, nullptr);  // unit: not needed
-  TakeDiagonal(n, upper_start_, upper_row_, upper_value_, &inv_diag_);
+  SplitColumns(n, 1, lower_.start, lower_.row, lower_.value, nullptr, lower_next_);
+  SplitColumns(n, -1, upper_.start, upper_.row, upper_.value, &inv_diag_, upper_previous_);
   // Without scaling klu_extract reports Rs = 1, and the multiplications are skipped.
   scaled_ = common->scale > 0;
   if (!Invert(inv_diag_) || (scaled_ && !Invert(inv_row_scale_))) return false;
@@ -90,18 +93,27 @@ bool KluFactors::Extract(klu_symbolic* symbolic, klu_numeric* numeric, klu_commo
 }
 
 void KluFactors::LowerSolve(int k1, int k2, double* x) const {
-  for (int j = k1; j < k2; ++j) SubtractColumn(lower_start_, lower_row_, lower_value_, j, x[j], x);
+  double carried = 0.0;  // l_{j,j-1} x_{j-1}
+  for (int j = k1; j < k2; ++j) {
+    const double xj = x[j] - carried;
+    x[j] = xj;
+    lower_.Subtract(j, xj, x);
+    carried = lower_next_[j] * xj;
+  }
 }
 
 void KluFactors::UpperSolve(int k1, int k2, double* x) const {
+  double carried = 0.0;  // u_{j,j+1} x_{j+1}
   for (int j = k2 - 1; j >= k1; --j) {
-    x[j] *= inv_diag_[j];
-    SubtractColumn(upper_start_, upper_row_, upper_value_, j, x[j], x);
+    const double xj = (x[j] - carried) * inv_diag_[j];
+    x[j] = xj;
+    upper_.Subtract(j, xj, x);
+    carried = upper_previous_[j] * xj;
   }
 }
 
 void KluFactors::SubtractOffDiagonal(int k1, int k2, double* x) const {
-  for (int k = k1; k < k2; ++k) SubtractColumn(off_start_, off_row_, off_value_, k, x[k], x);
+  for (int k = k1; k < k2; ++k) off_.Subtract(k, x[k], x);
 }
 
 void KluFactors::Solve(double* b) {
@@ -127,11 +139,9 @@ void KluFactors::Solve(double* b) {
 
 std::size_t KluFactors::Bytes() const {
   return CapacityBytes(block_start_) + CapacityBytes(row_of_) + CapacityBytes(column_of_) +
-         CapacityBytes(inv_row_scale_) + CapacityBytes(lower_start_) +
-         CapacityBytes(lower_row_) + CapacityBytes(lower_value_) +
-         CapacityBytes(upper_start_) + CapacityBytes(upper_row_) +
-         CapacityBytes(upper_value_) + CapacityBytes(inv_diag_) + CapacityBytes(off_start_) +
-         CapacityBytes(off_row_) + CapacityBytes(off_value_) + CapacityBytes(work_);
+         CapacityBytes(inv_row_scale_) + lower_.Bytes() + CapacityBytes(lower_next_) +
+         upper_.Bytes() + CapacityBytes(upper_previous_) + CapacityBytes(inv_diag_) +
+         off_.Bytes() + CapacityBytes(work_);
 }
 
 }  // namespace frode

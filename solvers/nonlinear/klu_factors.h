@@ -48,27 +48,41 @@ class KluFactors {
   std::size_t Bytes() const;
 
  private:
+  // n compressed columns.
+  struct Columns {
+    std::vector<int> start;  // column j is entries start[j] .. start[j+1]-1
+    std::vector<int> row;
+    std::vector<double> value;
+    void Resize(int n, int entries);
+    // x[i] -= m_ij xj over the entries of column j.
+    void Subtract(int j, double xj, double* x) const {
+      for (int q = start[j]; q < start[j + 1]; ++q) x[row[q]] -= value[q] * xj;
+    }
+    std::size_t Bytes() const;
+  };
+
   void LowerSolve(int k1, int k2, double* x) const;
   void UpperSolve(int k1, int k2, double* x) const;
   void SubtractOffDiagonal(int k1, int k2, double* x) const;
 
   int n_ = 0;
-  bool scaled_ = false;              // KLU scaled the rows (Common.scale > 0)
-  std::vector<int> block_start_;     // R: block b is rows/columns R[b] .. R[b+1]-1
-  std::vector<int> row_of_;          // P: pivot k is row P[k] of A
-  std::vector<int> column_of_;       // Q: column k of the factors is column Q[k] of A
+  bool scaled_ = false;                // KLU scaled the rows (Common.scale > 0)
+  std::vector<int> block_start_;       // R: block b is rows/columns R[b] .. R[b+1]-1
+  std::vector<int> row_of_;            // P: pivot k is row P[k] of A
+  std::vector<int> column_of_;         // Q: column k of the factors is column Q[k] of A
   std::vector<double> inv_row_scale_;  // 1 / Rs_k, in pivot order (as KLU stores Rs)
-  std::vector<int> lower_start_;     // strictly lower L, by column
-  std::vector<int> lower_row_;
-  std::vector<double> lower_value_;
-  std::vector<int> upper_start_;     // strictly upper U, by column
-  std::vector<int> upper_row_;
-  std::vector<double> upper_value_;
-  std::vector<double> inv_diag_;     // 1 / u_kk
-  std::vector<int> off_start_;       // F, by column, rows in pivot order
-  std::vector<int> off_row_;
-  std::vector<double> off_value_;
-  std::vector<double> work_;         // x
+  // L below its first subdiagonal, and U above its first superdiagonal. The first sub-
+  // and superdiagonal (l_{j+1,j}, u_{j-1,j}; 0 where absent) are kept apart: the solves
+  // carry that term in a register from one column to the next instead of through x in
+  // memory, which takes a store-to-load forwarding off the solve's dependency chain (the
+  // whole of a tridiagonal factor, and a chain of the elimination tree in general).
+  Columns lower_;
+  std::vector<double> lower_next_;
+  Columns upper_;
+  std::vector<double> upper_previous_;
+  std::vector<double> inv_diag_;       // 1 / u_kk
+  Columns off_;                        // F, rows in pivot order
+  std::vector<double> work_;           // x
 };
 
 }  // namespace frode

@@ -174,6 +174,29 @@ TEST(KluFactorsTest, MatchesKluSolveWhenThePivotsArePermuted) {
   ExpectSameSolves(klu, factors, rng);
 }
 
+// A tridiagonal matrix with uneven rows (heat's Newton matrix is one): its factors are
+// nothing but the first sub- and superdiagonals the solve carries from column to column.
+TEST(KluFactorsTest, MatchesKluSolveOnATridiagonalMatrix) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> value(-1.0, 1.0);
+  const int n = 500;
+  std::vector<Eigen::Triplet<double>> entries;
+  for (int i = 0; i < n; ++i) {
+    const double row_scale = 1.0 + 100.0 * (i % 7);
+    entries.emplace_back(i, i, row_scale * (2.5 + value(rng)));
+    if (i > 0) entries.emplace_back(i, i - 1, row_scale * value(rng));
+    if (i + 1 < n) entries.emplace_back(i, i + 1, row_scale * value(rng));
+  }
+  Eigen::SparseMatrix<double> a(n, n);
+  a.setFromTriplets(entries.begin(), entries.end());
+  a.makeCompressed();
+  Klu klu(a, 2);
+  ASSERT_TRUE(klu.ok());
+  EXPECT_EQ(klu.blocks(), 1);
+  KluFactors factors;
+  ExpectSameSolves(klu, factors, rng);
+}
+
 // New values on the same pattern (klu_refactor, the Newton loop's common case): the copy
 // taken after it solves with the new values, reusing its storage.
 TEST(KluFactorsTest, ReextractsAfterRefactor) {
