@@ -64,6 +64,14 @@ class Klu {
   klu_numeric* numeric_ = nullptr;
 };
 
+// The n x n CSC matrix of the entries (duplicates summed).
+Eigen::SparseMatrix<double> Compressed(int n, const std::vector<Eigen::Triplet<double>>& entries) {
+  Eigen::SparseMatrix<double> a(n, n);
+  a.setFromTriplets(entries.begin(), entries.end());
+  a.makeCompressed();
+  return a;
+}
+
 // A block upper triangular matrix (block sizes `sizes`, each block irreducible: a cycle
 // through its rows plus random entries; random entries above the blocks), then its rows
 // scaled by 10^U(-6,6) and rows and columns shuffled, so that KLU's BTF has to find the
@@ -91,10 +99,7 @@ Eigen::SparseMatrix<double> BlockMatrix(const std::vector<int>& sizes, std::mt19
         if (j != i && unit(rng) < (j < first[b + 1] ? 0.3 : 0.03)) add(j, value(rng));
     }
   }
-  Eigen::SparseMatrix<double> a(n, n);
-  a.setFromTriplets(entries.begin(), entries.end());  // duplicates are summed
-  a.makeCompressed();
-  return a;
+  return Compressed(n, entries);
 }
 
 // cond_1 of a with its rows scaled to max |a_ij| = 1: the sensitivity of the solution to
@@ -163,9 +168,7 @@ TEST(KluFactorsTest, MatchesKluSolveWhenThePivotsArePermuted) {
     entries.emplace_back((j + 7) % n, j, 3.0 + value(rng));       // a larger pivot
     entries.emplace_back((j + 2 * j % 5 + 11) % n, j, value(rng));  // clutter
   }
-  Eigen::SparseMatrix<double> a(n, n);
-  a.setFromTriplets(entries.begin(), entries.end());
-  a.makeCompressed();
+  Eigen::SparseMatrix<double> a = Compressed(n, entries);
   for (int j = 0; j < n; ++j) ASSERT_EQ(a.coeff(j, j), 0.0);
   Klu klu(a, 2);
   ASSERT_TRUE(klu.ok());
@@ -187,12 +190,10 @@ TEST(KluFactorsTest, MatchesKluSolveOnATridiagonalMatrix) {
     if (i > 0) entries.emplace_back(i, i - 1, row_scale * value(rng));
     if (i + 1 < n) entries.emplace_back(i, i + 1, row_scale * value(rng));
   }
-  Eigen::SparseMatrix<double> a(n, n);
-  a.setFromTriplets(entries.begin(), entries.end());
-  a.makeCompressed();
+  Eigen::SparseMatrix<double> a = Compressed(n, entries);
   Klu klu(a, 2);
   ASSERT_TRUE(klu.ok());
-  EXPECT_EQ(klu.blocks(), 1);
+  EXPECT_EQ(klu.blocks(), 1);  // irreducible
   KluFactors factors;
   ExpectSameSolves(klu, factors, rng);
 }
