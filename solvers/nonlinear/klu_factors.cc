@@ -88,24 +88,33 @@ bool KluFactors::Extract(klu_symbolic* symbolic, klu_numeric* numeric, klu_commo
   // Without scaling klu_extract reports Rs = 1, and the multiplications are skipped.
   scaled_ = common->scale > 0;
   if (!Invert(inv_diag_) || (scaled_ && !Invert(inv_row_scale_))) return false;
+  ScaleUpperRows();
   n_ = n;
   return true;
+}
+
+void KluFactors::ScaleUpperRows() {
+  for (int j = 0; j < static_cast<int>(inv_diag_.size()); ++j) {
+    for (int q = upper_.start[j]; q < upper_.start[j + 1]; ++q)
+      upper_.value[q] *= inv_diag_[upper_.row[q]];
+    if (j > 0) upper_previous_[j] *= inv_diag_[j - 1];
+  }
 }
 
 void KluFactors::LowerSolve(int k1, int k2, double* x) const {
   double carried = 0.0;  // l_{j,j-1} x_{j-1}
   for (int j = k1; j < k2; ++j) {
     const double xj = x[j] - carried;
-    x[j] = xj;
+    x[j] = xj * inv_diag_[j];  // D^{-1}, off the chain, for UpperSolve
     lower_.Subtract(j, xj, x);
     carried = lower_next_[j] * xj;
   }
 }
 
 void KluFactors::UpperSolve(int k1, int k2, double* x) const {
-  double carried = 0.0;  // u_{j,j+1} x_{j+1}
+  double carried = 0.0;  // (u_{j,j+1} / u_jj) x_{j+1}
   for (int j = k2 - 1; j >= k1; --j) {
-    const double xj = (x[j] - carried) * inv_diag_[j];
+    const double xj = x[j] - carried;
     x[j] = xj;
     upper_.Subtract(j, xj, x);
     carried = upper_previous_[j] * xj;

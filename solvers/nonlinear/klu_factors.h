@@ -61,7 +61,12 @@ class KluFactors {
     std::size_t Bytes() const;
   };
 
+  // U <- D^{-1} U (D = diag(U)), so that UpperSolve's chain has no multiplication by
+  // 1/u_jj: (D^{-1} U) x = D^{-1} y, with LowerSolve applying the D^{-1} as it stores y.
+  void ScaleUpperRows();
+  // x <- D^{-1} L^{-1} x on the block's rows k1 .. k2-1.
   void LowerSolve(int k1, int k2, double* x) const;
+  // x <- (D^{-1} U)^{-1} x on the block's rows.
   void UpperSolve(int k1, int k2, double* x) const;
   void SubtractOffDiagonal(int k1, int k2, double* x) const;
 
@@ -71,11 +76,12 @@ class KluFactors {
   std::vector<int> row_of_;            // P: pivot k is row P[k] of A
   std::vector<int> column_of_;         // Q: column k of the factors is column Q[k] of A
   std::vector<double> inv_row_scale_;  // 1 / Rs_k, in pivot order (as KLU stores Rs)
-  // L below its first subdiagonal, and U above its first superdiagonal. The first sub-
-  // and superdiagonal (l_{j+1,j}, u_{j-1,j}; 0 where absent) are kept apart: the solves
-  // carry that term in a register from one column to the next instead of through x in
-  // memory, which takes a store-to-load forwarding off the solve's dependency chain (the
-  // whole of a tridiagonal factor, and a chain of the elimination tree in general).
+  // L below its first subdiagonal, and D^{-1} U above its first superdiagonal. The first
+  // sub- and superdiagonal (l_{j+1,j} and u_{j-1,j} / u_{j-1,j-1}; 0 where absent) are kept
+  // apart: the solves carry that term in a register from one column to the next instead
+  // of through x in memory, which takes a store-to-load forwarding off the solve's
+  // dependency chain (the whole of a tridiagonal factor, and a chain of the elimination
+  // tree in general).
   Columns lower_;
   std::vector<double> lower_next_;
   Columns upper_;
