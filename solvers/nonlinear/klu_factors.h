@@ -13,9 +13,11 @@ namespace frode {
 // A copy of one KLU factorization, taken with klu_extract (KLU's documented interface to
 // its factors) and laid out for repeated solves: the modified Newton loop factors rarely
 // and solves at every correction, and klu_solve spends most of a solve of a banded matrix
-// on its per-row divisions (by the row scale factor and by diag(U)) and on walking its
-// packed LUbx storage. Here the reciprocals are computed once per factorization and
-// the triangular factors sit in plain compressed-column arrays.
+// on its per-row divisions (by the row scale factor and by diag(U)) and on the
+// store-to-load forwarding of x between neighbouring columns, both on the solve's
+// dependency chain. Here the reciprocals are computed once per factorization, the
+// triangular factors sit in plain compressed-column arrays, and the first sub- and
+// superdiagonal are carried in registers (below).
 //
 // Solve() is klu_solve's algorithm (KLU/Source/klu_solve.c, one right-hand side):
 //   x = P (R \ b)                    (R = diag(Rs), in pivot order: x_k = b[P_k] / Rs_k)
@@ -23,9 +25,9 @@ namespace frode {
 //     x_block = U_block \ (L_block \ x_block)     (L unit lower triangular)
 //     x_earlier -= F(:, block) x_block            (F: the off-diagonal blocks, scaled)
 //   b = Q x                          (b[Q_k] = x_k)
-// with every division replaced by a multiplication by the precomputed reciprocal, so the
-// result differs from klu_solve's by rounding only: one extra rounding per division, i.e.
-// the same backward error bound up to a few units of roundoff.
+// with every division replaced by a multiplication by the precomputed reciprocal (U held
+// as D^{-1} U), so the result differs from klu_solve's by rounding only: a few extra
+// roundings per entry, i.e. the same backward error bound up to a few units of roundoff.
 //
 // The copy doubles the memory of the factors (KLU's own are kept: klu_refactor and the
 // condition estimates need them); solve_estimates.cc counts both.

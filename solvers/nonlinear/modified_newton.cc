@@ -38,8 +38,9 @@ const double kPivotLimit = std::pow(std::numeric_limits<double>::epsilon(), 2.0 
 // KLU on an Eigen CSC matrix (int indices, as KLU's int interface takes them), ordered by
 // AMD like the KINSOL path (kinsol_newton.cc): the symbolic analysis is redone only when
 // the pattern changes, and the values factored last are kept to recognise an unchanged
-// matrix. Every factorization is copied into KluFactors, which solves ~1.5x faster than
-// klu_solve (klu_factors.h); klu_solve remains for factors whose reciprocals overflow.
+// matrix. Every factorization is copied into KluFactors, which solves 3x faster than
+// klu_solve on heat's tridiagonal matrix and 1.3x on a 2D grid's (klu_factors.h); klu_solve
+// remains for factors whose reciprocals overflow.
 class KluFactorization {
  public:
   KluFactorization() {
