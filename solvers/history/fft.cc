@@ -87,8 +87,43 @@ struct Layout {
   std::size_t spectrum_doubles = 0; // per kernel, over all FFT block sizes
   std::size_t plan_bytes = 0;       // FFTW's plans of the FFT block sizes (fft::PlanBytes)
   std::size_t ring = 1;             // columns of the future-contribution ring
+  bool split_top = false;           // the top block's square is summed in halves (below)
+  std::size_t stored = 1;           // columns of the input ring: g_j lives in j % stored
   int threads = 1;                  // work-array pairs, one per thread
 };
+
+// The top block size L_max has a single square, at m = L_max, feeding the outputs
+// [L_max, C + 1); when it is summed directly it is the one read of all of [0, L_max), and
+// keeping L_max inputs for it would double the input ring. So it is split in halves, each
+// added to those outputs when it is complete: the older half [0, L_max/2) at m = L_max/2,
+// the newer one at m = L_max. After the Append at m the future ring holds the outputs
+// [m, m + ring - 1], so the older half's outputs exist then iff L_max/2 + ring - 1 >= C.
+// With ring = floor((C+1)/2) + 1 and C = L_max + P - 1 that is floor(P/2) >= P - 1, i.e.
+// P <= 2: capacities r 2^k and r 2^k + 1 (N steps with capacity N or N + 1), the ones whose
+// top square goes direct anyway. Only the sums of those P outputs change, in the last bits
+// (two partial sums instead of one).
+bool SplitsTopSquare(const Layout& layout, std::size_t capacity) {
+  if (layout.blocks.size() < 2 || layout.uses_fft.back()) return false;
+  return layout.blocks.back() / 2 + layout.ring - 1 >= capacity;
+}
+
+// Columns of the input ring. Every read of the inputs is a run [a, s) that ends at the
+// newest input g_{s-1}: the square at m = s reads [s - L, s), a split top square's half
+// [s - L_max/2, s), the near-diagonal part of Sum at n = s reads [s - s % r, s). A ring of
+// R columns overwrites g_j only with g_{j+R}, so it holds [s - R, s) intact and every run
+// of length <= R is read correctly: R = the longest run (the largest block read, at least
+// r) suffices, and nothing shorter would (the largest square reads R inputs at once). R
+// is a power of two and a multiple of r and of every block L read, and every run starts
+// at a multiple of its own length (m - L is a multiple of L; s - s % r of r), so a run
+// never wraps around the ring: the direct parts stay matrix-vector products on contiguous
+// columns and the FFT gathers read columns in order. Below the first block (C < r) the
+// C + 1 inputs are all kept (j % (C + 1) = j).
+std::size_t StoredColumns(const Layout& layout, std::size_t capacity) {
+  std::size_t longest = layout.base_block;
+  if (!layout.blocks.empty())
+    longest = std::max(longest, layout.blocks.back() / (layout.split_top ? 2 : 1));
+  return std::min(capacity + 1, longest);
+}
 
 Layout MakeLayout(int dimension, std::size_t capacity, int num_kernels, std::size_t base_block,
                   int threads) {
@@ -112,6 +147,8 @@ Layout MakeLayout(int dimension, std::size_t capacity, int num_kernels, std::siz
   // so at any time the outputs with pending contributions span at most (capacity+1)/2
   // columns: a ring of that many plus the one being retired replaces capacity+1 columns.
   layout.ring = (capacity + 1) / 2 + 1;
+  layout.split_top = SplitsTopSquare(layout, capacity);
+  layout.stored = StoredColumns(layout, capacity);
   if (layout.max_fft_block > 0)
     layout.slot = RoundUp(2 * layout.max_fft_block + 2, kSlotAlignDoubles);
   const std::size_t affordable = layout.slot > 0 ? kWorkBudgetDoubles / (2 * layout.slot) : 0;
@@ -125,10 +162,9 @@ std::size_t LayoutBytes(const Layout& layout, int dimension, std::size_t capacit
                         int num_kernels) {
   const std::size_t d = static_cast<std::size_t>(dimension);
   const std::size_t k = static_cast<std::size_t>(num_kernels);
-  const std::size_t columns = capacity + 1;
-  const std::size_t doubles = d * columns                 // stored g
+  const std::size_t doubles = d * layout.stored           // input ring
                               + k * d * layout.ring       // future contributions
-                              + k * columns               // reversed lag weights
+                              + k * (capacity + 1)        // reversed lag weights
                               + k * layout.spectrum_doubles
                               + 2 * static_cast<std::size_t>(layout.threads) *
                                     static_cast<std::size_t>(layout.chunk) * layout.slot;
@@ -272,9 +308,8 @@ class FftHistoryConvolution final : public HistoryConvolution {
                ArenaArrays(layout_, num_kernels_)) {
     const std::size_t d = static_cast<std::size_t>(dimension_);
     const std::size_t columns = capacity_ + 1;
-    // One column more than the capacity: schemes append their last g_N after the last
-    // Sum (n = N), and that value is never summed.
-    stored_ = arena_.Take(d * columns);
+    // Only the inputs still to be read (StoredColumns).
+    stored_ = arena_.Take(d * layout_.stored);
     future_.resize(num_kernels_);
     reversed_lag_.resize(num_kernels_);
     for (int k = 0; k < num_kernels_; ++k) {
@@ -328,7 +363,7 @@ class FftHistoryConvolution final : public HistoryConvolution {
       throw std::logic_error("fft history: Append beyond the capacity of " +
                              std::to_string(capacity_ + 1) + " entries");
     const std::size_t d = static_cast<std::size_t>(dimension_);
-    double* column = stored_.data() + size_ * d;
+    double* column = stored_.data() + (size_ % layout_.stored) * d;
     if (d == 1) {
       column[0] = g[0];
     } else {
@@ -343,7 +378,13 @@ class FftHistoryConvolution final : public HistoryConvolution {
     // m is an odd multiple of L; its square feeds outputs [m, m + L). Only one L per m.
     if (m > capacity_ || m % layout_.base_block != 0) return;
     const std::size_t block = m & (~m + 1);
+    const std::size_t top = layout_.blocks.back();  // m >= r: there is a block
+    if (layout_.split_top && m == top) {
+      AddTopSquareHalf(top / 2);
+      return;
+    }
     AddSquare(static_cast<std::size_t>(std::countr_zero(block / layout_.base_block)), m);
+    if (layout_.split_top && 2 * m == top) AddTopSquareHalf(0);
   }
 
   void Sum(int kernel, Eigen::Ref<Eigen::VectorXd> out) override {
@@ -354,20 +395,22 @@ class FftHistoryConvolution final : public HistoryConvolution {
     const std::size_t d = static_cast<std::size_t>(dimension_);
     const double* future = future_[kernel].data() + (n % layout_.ring) * d;
     // Near-diagonal part: j from the start of n's base block to n - 1 (< r terms).
+    // g[i] is g_{j0+i}: the run never wraps around the input ring (StoredColumns).
     const std::size_t j0 = n - n % layout_.base_block;
-    const double* rev = reversed_lag_[kernel].data() + (capacity_ - n);
-    const double* g = stored_.data();
+    const std::size_t count = n - j0;
+    const double* rev = reversed_lag_[kernel].data() + (capacity_ - n + j0);
+    const double* g = stored_.data() + (j0 % layout_.stored) * d;
     if (d == 1) {
       double sum = future[0];
-      for (std::size_t j = j0; j < n; ++j) sum += rev[j] * g[j];
+      for (std::size_t i = 0; i < count; ++i) sum += rev[i] * g[i];
       out[0] = sum;
       return;
     }
     out = ConstVectorMap(future, dimension_);
-    if (n > j0) {
-      const auto count = static_cast<Eigen::Index>(n - j0);
-      out.noalias() += Eigen::Map<const Eigen::MatrixXd>(g + j0 * d, dimension_, count) *
-                       ConstVectorMap(rev + j0, count);
+    if (count > 0) {
+      const auto columns = static_cast<Eigen::Index>(count);
+      out.noalias() += Eigen::Map<const Eigen::MatrixXd>(g, dimension_, columns) *
+                       ConstVectorMap(rev, columns);
     }
   }
 
@@ -496,11 +539,19 @@ class FftHistoryConvolution final : public HistoryConvolution {
     }
   }
 
+  // Half of the top square (Layout::split_top): inputs [begin, begin + L_max/2) x all its
+  // outputs [L_max, C + 1), added at the Append that completes the half.
+  void AddTopSquareHalf(std::size_t begin) {
+    const std::size_t top = layout_.blocks.back();
+    AddSquareDirectly(top / 2, begin, top, capacity_ + 1 - top);
+  }
+
+  // Inputs [begin, begin + block) x outputs [m, m + outputs).
   void AddSquareDirectly(std::size_t block, std::size_t begin, std::size_t m,
                          std::size_t outputs) {
     const std::size_t d = static_cast<std::size_t>(dimension_);
-    const Eigen::Map<const Eigen::MatrixXd> inputs(stored_.data() + begin * d, dimension_,
-                                                   static_cast<Eigen::Index>(block));
+    const Eigen::Map<const Eigen::MatrixXd> inputs(stored_.data() + (begin % layout_.stored) * d,
+                                                   dimension_, static_cast<Eigen::Index>(block));
     for (int k = 0; k < num_kernels_; ++k) {
       for (std::size_t n = m; n < m + outputs; ++n) {
         // lag[n - j], j = begin..m-1, is rev[capacity - n + j].
@@ -563,12 +614,14 @@ class FftHistoryConvolution final : public HistoryConvolution {
     double* y = work.y.data();
     for (std::size_t c0 = c_begin; c0 < c_end; c0 += static_cast<std::size_t>(layout_.chunk)) {
       const std::size_t chunk = std::min(static_cast<std::size_t>(layout_.chunk), c_end - c0);
-      // Gather component series c0..c0+chunk-1 of the block, zero-padded to 2L.
+      // Gather component series c0..c0+chunk-1 of the block, zero-padded to 2L (the block
+      // is contiguous in the input ring: StoredColumns).
+      const double* inputs = stored_.data() + (begin % layout_.stored) * d;
       if (d == 1) {
-        std::memcpy(x, stored_.data() + begin, sizeof(double) * block);
+        std::memcpy(x, inputs, sizeof(double) * block);
       } else {
         for (std::size_t i = 0; i < block; ++i) {
-          const double* column = stored_.data() + (begin + i) * d + c0;
+          const double* column = inputs + i * d + c0;
           for (std::size_t b = 0; b < chunk; ++b) x[b * slot + i] = column[b];
         }
       }
@@ -621,7 +674,7 @@ class FftHistoryConvolution final : public HistoryConvolution {
   const int num_kernels_;
   const Layout layout_;
   Arena arena_;                           // owns every array below
-  ArraySpan stored_;                      // d x (capacity+1), column j is g_j
+  ArraySpan stored_;                      // d x layout_.stored, column j % stored is g_j
   std::vector<ArraySpan> future_;         // per kernel, d x ring: squares of H_n, n % ring
   std::vector<ArraySpan> reversed_lag_;   // per kernel, capacity+1
   std::vector<Level> levels_;             // block sizes r, 2r, 4r, ...

@@ -28,6 +28,17 @@ namespace frode {
 // computed once. Squares cut short by the capacity (e.g. the single output n = 2^20 of
 // capacity 2^20) are summed directly when that is cheaper.
 //
+// Only the inputs still to be read are kept: every read is a run of the newest inputs (a
+// square's block, the near-diagonal part), so g_j lives in column j % R of a ring of R
+// columns, R the longest run read (the largest block size, at least r; proof in fft.cc,
+// StoredColumns). The top block size L_max has a single square, feeding the P =
+// C + 1 - L_max last outputs; when P <= 2 (capacity r 2^k or r 2^k + 1, e.g. N steps with
+// capacity N or N + 1) it is summed directly in two halves, the older one added to those
+// outputs as soon as it is complete (step L_max/2), so R = L_max/2 instead of L_max. Those
+// P outputs are the one place where the summation differs from summing the square in one
+// piece: they may differ from earlier versions in the last bits (two partial sums; 1e-15
+// relative on ABM's y_N at 2^16 steps); every other output is bit-identical.
+//
 // Work: O(N log^2 N) in total (each block size costs O(N d log L)), O(d r) per Sum
 // (repeated Sums at the same n cost the same and change nothing), at most one square
 // per Append. The transforms' plans (one in-place r2c/c2r pair per length) come from the
@@ -37,18 +48,19 @@ namespace frode {
 // and, in a fresh process, made on a second core while the first steps run (FftPlanning).
 //
 // Memory (bytes; d = dimension, C = capacity, K = kernels, L_max the largest block size
-// computed by FFT, R = floor((C+1)/2) + 1, B components transformed at a time,
-// min(d, 8) <= B <= 64):
-//   8 [ d (C+1)            stored g
-//     + K d R              future contributions (a ring: only outputs n..2n are pending)
+// computed by FFT, G the input ring above (L_top / 2 when the top block size L_top is split,
+// else L_top; C + 1 below the first block), F = floor((C+1)/2) + 1, B components
+// transformed at a time, min(d, 8) <= B <= 64):
+//   8 [ d G                input ring (the inputs still to be read)
+//     + K d F              future contributions (a ring: only outputs n..2n are pending)
 //     + K (C+1)            lag weights (reversed copy)
 //     + K sum_L 2 (L+1)    weight spectra over the FFT block sizes (< 4 K L_max)
 //     + 2 T B S ]          FFT work arrays, S = 2 L_max + 2 rounded up to 8, T threads
 //   (each array padded to 64 bytes; from 2 MiB on, the whole rounded up to 2 MiB huge pages)
 //   + FFTW's plans: fft::PlanBytes(2L) = 20 (2L) + 32768 bytes per FFT block size L.
 // EstimateFftHistoryBytes returns exactly this before anything is allocated: for ABM
-// (K = 2) about 15 (C+1) doubles at d = 1 (120 MB at C = 2^20; direct: 5) and about
-// 2 d (C+1) at large d (630 MB at d = 10^4, C = 2^12; direct: d (C+1)).
+// (K = 2) about 15 (C+1) doubles at d = 1 (124 MB at C = 2^20; direct: 5) and about
+// 1.5 d (C+1) at large d (502 MB at d = 10^4, C = 2^12; direct: d (C+1)).
 //
 // Accuracy: each FFT square carries an error of a few eps sum_j |lag| |g|; measured
 // against long-double sums it is 5-8 eps, below direct summation's own 17-34 eps.

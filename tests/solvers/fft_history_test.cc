@@ -58,7 +58,8 @@ Histories MakeHistories(const HistorySetup& setup, std::size_t base_block) {
 // Feeds g_0..g_{capacity} (one more than is ever summed, as the schemes do) and compares
 // every H_n, n = 0..capacity, of every kernel. Returns the largest relative error.
 double CompareAtEveryStep(const HistorySetup& setup, std::size_t base_block,
-                          const std::function<double()>& next_value) {
+                          const std::function<double()>& next_value,
+                          double tolerance = kTolerance) {
   Histories h = MakeHistories(setup, base_block);
   if (!h.fft) return INFINITY;
   const int d = setup.dimension;
@@ -74,7 +75,7 @@ double CompareAtEveryStep(const HistorySetup& setup, std::size_t base_block,
         const double error = std::abs(fft_sum[i] - direct_sum[i]);
         const double relative = scale[i] > 0.0 ? error / scale[i] : error;
         worst = std::max(worst, relative);
-        if (relative > kTolerance) {
+        if (relative > tolerance) {
           ADD_FAILURE() << "n " << n << " kernel " << k << " component " << i << ": fft "
                         << fft_sum[i] << " direct " << direct_sum[i] << " scale " << scale[i];
           return worst;
@@ -223,13 +224,8 @@ TEST(FftHistory, RejectsTooFewLagWeightsAndABadBaseBlock) {
   EXPECT_NE(error.find("power of two"), std::string::npos) << error;
 }
 
-// Threads for large d: the components of a square are split between threads, each
-// computed by the same operations as with one thread, so every sum is bit-identical. d =
-// 1500 with base block 32 makes every square from L = 32 on threaded (d L >= 2^15), and
-// the chunk ranges end mid-way (1500 is not a multiple of the 64-component chunk).
-TEST(FftHistory, ThreadedSquaresAreBitIdenticalToOneThread) {
-  const int d = 1500;
-  const std::size_t capacity = 160;  // squares of L = 32, 64 and 128
+// One thread against three, every sum of both kernels at every step.
+void ExpectThreadedBitIdentical(int d, std::size_t capacity) {
   const Mesh mesh = Mesh::Uniform(0.0, 1.0, capacity);
   std::mt19937 rng(21);
   const HistorySetup setup = RandomSetup(d, capacity, 2, &mesh, rng);
@@ -244,7 +240,8 @@ TEST(FftHistory, ThreadedSquaresAreBitIdenticalToOneThread) {
     for (int k = 0; k < 2; ++k) {
       one->Sum(k, a);
       three->Sum(k, b);
-      ASSERT_TRUE((a.array() == b.array()).all()) << "n " << n << " kernel " << k;
+      ASSERT_TRUE((a.array() == b.array()).all())
+          << "capacity " << capacity << " n " << n << " kernel " << k;
     }
     for (int i = 0; i < d; ++i) g[i] = u(rng);
     one->Append(g);
@@ -252,6 +249,87 @@ TEST(FftHistory, ThreadedSquaresAreBitIdenticalToOneThread) {
   }
   EXPECT_EQ(CreateFftHistoryConvolution(setup, 32, -1, &error), nullptr);
   EXPECT_THAT(error, ::testing::HasSubstr("threads = -1"));
+}
+
+// Threads for large d: the components of a square are split between threads, each
+// computed by the same operations as with one thread, so every sum is bit-identical. d =
+// 1500 with base block 32 makes every square from L = 32 on threaded (d L >= 2^15), and
+// the chunk ranges end mid-way (1500 is not a multiple of the 64-component chunk).
+TEST(FftHistory, ThreadedSquaresAreBitIdenticalToOneThread) {
+  const int d = 1500;
+  // Squares of L = 32, 64 and 128; with 257 also the split top square of 256.
+  for (const std::size_t capacity : {std::size_t{160}, std::size_t{257}})
+    ExpectThreadedBitIdentical(d, capacity);
+}
+
+// ---- the input ring: only the inputs still to be read are kept ----
+
+// Capacities 2^k (the top square split in halves, its one output summed in two parts),
+// 2^k + 1 (split, two outputs), 2^k - 1 and 3 2^k (not split; the ring is the largest
+// block), base blocks down to 1, scalar and vector, two kernels: every output agrees with
+// direct to rounding. 1e-14 relative to sum |w||g| is ~45 eps: direct's own error is up to
+// ~34 eps, fft's ~8 (docs/history.md, "Accuracy").
+TEST(FftHistoryInputRing, EveryOutputAgreesWithDirectToRounding) {
+  for (const auto& [d, capacity, base_block] :
+       {Case{1, 1024, 4}, Case{1, 1025, 1}, Case{1, 1023, 2}, Case{1, 768, 4},
+        Case{1, 2048, 32}, Case{1, 2049, 32}, Case{3, 512, 1}, Case{3, 513, 8},
+        Case{3, 511, 4}, Case{3, 384, 2}, Case{9, 256, 16}, Case{70, 257, 4},
+        Case{2, 64, 32}, Case{2, 65, 32}, Case{2, 31, 32}}) {
+    const Mesh mesh = Mesh::Uniform(0.0, 1.0, capacity);
+    std::mt19937 rng(static_cast<unsigned>(7 * d + capacity + base_block));
+    const HistorySetup setup = RandomSetup(d, capacity, 2, &mesh, rng);
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    const double worst = CompareAtEveryStep(setup, base_block, [&] { return u(rng); }, 1e-14);
+    EXPECT_LE(worst, 1e-14) << "d " << d << " capacity " << capacity << " r " << base_block;
+  }
+}
+
+// d = 3, capacity 2^10, base block 32, two kernels: the input ring has 512 columns (the
+// largest block read once the top square of 1024 is split), not capacity + 1 = 1025.
+// Everything else as fft.h's formula: the future ring floor(1025/2) + 1 = 513 columns per
+// kernel, 1025 reversed lags per kernel, spectra 2 (L + 1) for the FFT block sizes
+// L = 32 .. 512 per kernel (the top one goes direct), and one pair of work arrays of
+// B = 3 components x S = 2 512 + 2 rounded up to 1032 doubles.
+TEST(FftHistoryInputRing, AllocatesTheLongestReadInsteadOfEveryInput) {
+  const std::size_t capacity = 1024;
+  const Mesh mesh = Mesh::Uniform(0.0, 1.0, capacity);
+  std::mt19937 rng(2);
+  const HistorySetup setup = RandomSetup(3, capacity, 2, &mesh, rng);
+  std::string error;
+  auto history = CreateFftHistoryConvolution(setup, 32, 1, &error);
+  ASSERT_NE(history, nullptr) << error;
+  const std::size_t spectra = 2 * ((32 + 1) + (64 + 1) + (128 + 1) + (256 + 1) + (512 + 1));
+  const std::size_t doubles = 3 * 512 + 2 * 3 * 513 + 2 * 1025 + 2 * spectra + 2 * 3 * 1032;
+  EXPECT_EQ(FftHistoryAllocatedBytes(*history), 8 * doubles);
+  EXPECT_GE(EstimateFftHistoryBytes(3, capacity, 2), 8 * doubles);
+  // Capacity 2^10 + 2 feeds three outputs from the top square, too many for the future
+  // ring to hold at step 512 (fft.cc, SplitsTopSquare): it keeps 1024 inputs.
+  const HistorySetup wider = RandomSetup(3, capacity + 2, 2, &mesh, rng);
+  auto unsplit = CreateFftHistoryConvolution(wider, 32, 1, &error);
+  ASSERT_NE(unsplit, nullptr) << error;
+  const std::size_t wider_doubles =
+      3 * 1024 + 2 * 3 * 514 + 2 * 1027 + 2 * spectra + 2 * 3 * 1032;
+  EXPECT_EQ(FftHistoryAllocatedBytes(*unsplit), 8 * wider_doubles);
+}
+
+// The ring has no room for a value beyond the capacity and lag[n] ends at n = capacity:
+// both are caller bugs and throw, as before the ring, instead of overwriting a live input.
+TEST(FftHistoryInputRing, AnAppendOrSumBeyondTheCapacityThrows) {
+  for (std::size_t capacity : {std::size_t{0}, std::size_t{40}, std::size_t{64}}) {
+    const Mesh mesh = Mesh::Uniform(0.0, 1.0, std::max<std::size_t>(capacity, 1));
+    std::mt19937 rng(4);
+    const HistorySetup setup = RandomSetup(2, capacity, 1, &mesh, rng);
+    std::string error;
+    auto history = CreateFftHistoryConvolution(setup, 8, &error);
+    ASSERT_NE(history, nullptr) << error;
+    Eigen::VectorXd g = Eigen::VectorXd::Ones(2), out(2);
+    for (std::size_t n = 0; n < capacity; ++n) history->Append(g);
+    history->Sum(0, out);  // n = capacity: the last output
+    history->Append(g);    // g_capacity, appended after the last Sum as the schemes do
+    EXPECT_THROW(history->Sum(0, out), std::logic_error) << capacity;
+    EXPECT_THROW(history->Append(g), std::logic_error) << capacity;
+    EXPECT_EQ(history->size(), capacity + 1);
+  }
 }
 
 // ---- memory estimate ----

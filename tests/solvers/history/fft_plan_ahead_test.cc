@@ -40,8 +40,12 @@ class Fingerprint {
 
 // Recorded at main cf85deb, before planning ahead (every level prepared in the
 // constructor, each spectrum transformed in a work array and copied).
-constexpr std::uint64_t kRelaxation65536Fingerprint = 0xfddf3abc6ec7e68full;
 constexpr std::uint64_t kRandomHistoryFingerprint = 0xbf52d16fc9b86588ull;
+// Re-recorded when the input ring split the top square (capacity 2^16 + 1, fft.cc's
+// SplitsTopSquare): y_65536, the one value its split sum feeds, moved from
+// 0.42758357771381916 to 0.42758357771382016 (direct: ...905, both within 3e-15); every
+// other value kept the bits of cf85deb (0xfddf3abc6ec7e68f).
+constexpr std::uint64_t kRelaxation65536Fingerprint = 0xd913794616e954a1ull;
 
 // Two kernels of weights uniform in [-1, 1], drawn from `rng`.
 HistorySetup RandomSetup(int dimension, std::size_t capacity, const Mesh* mesh,
