@@ -92,13 +92,13 @@ struct Layout {
   int threads = 1;                  // work-array pairs, one per thread
 };
 
-// The top block size L_max has a single square, at m = L_max, feeding the outputs
-// [L_max, C + 1); when it is summed directly it is the one read of all of [0, L_max), and
-// keeping L_max inputs for it would double the input ring. So it is split in halves, each
-// added to those outputs when it is complete: the older half [0, L_max/2) at m = L_max/2,
-// the newer one at m = L_max. After the Append at m the future ring holds the outputs
-// [m, m + ring - 1], so the older half's outputs exist then iff L_max/2 + ring - 1 >= C.
-// With ring = floor((C+1)/2) + 1 and C = L_max + P - 1 that is floor(P/2) >= P - 1, i.e.
+// The top block size L_top has a single square, at m = L_top, feeding the outputs
+// [L_top, C + 1); when it is summed directly it is the one read of all of [0, L_top), and
+// keeping L_top inputs for it would double the input ring. So it is split in halves, each
+// added to those outputs when it is complete: the older half [0, L_top/2) at m = L_top/2,
+// the newer one at m = L_top. After the Append at m the future ring holds the outputs
+// [m, m + ring - 1], so the older half's outputs exist then iff L_top/2 + ring - 1 >= C.
+// With ring = floor((C+1)/2) + 1 and C = L_top + P - 1 that is floor(P/2) >= P - 1, i.e.
 // P <= 2: capacities r 2^k and r 2^k + 1 (N steps with capacity N or N + 1), the ones whose
 // top square goes direct anyway. Only the sums of those P outputs change, in the last bits
 // (two partial sums instead of one).
@@ -109,7 +109,7 @@ bool SplitsTopSquare(const Layout& layout, std::size_t capacity) {
 
 // Columns of the input ring. Every read of the inputs is a run [a, s) that ends at the
 // newest input g_{s-1}: the square at m = s reads [s - L, s), a split top square's half
-// [s - L_max/2, s), the near-diagonal part of Sum at n = s reads [s - s % r, s). A ring of
+// [s - L_top/2, s), the near-diagonal part of Sum at n = s reads [s - s % r, s). A ring of
 // R columns overwrites g_j only with g_{j+R}, so it holds [s - R, s) intact and every run
 // of length <= R is read correctly: R = the longest run (the largest block read, at least
 // r) suffices, and nothing shorter would (the largest square reads R inputs at once). R
@@ -539,8 +539,8 @@ class FftHistoryConvolution final : public HistoryConvolution {
     }
   }
 
-  // Half of the top square (Layout::split_top): inputs [begin, begin + L_max/2) x all its
-  // outputs [L_max, C + 1), added at the Append that completes the half.
+  // Half of the top square (Layout::split_top): inputs [begin, begin + L_top/2) x all its
+  // outputs [L_top, C + 1), added at the Append that completes the half.
   void AddTopSquareHalf(std::size_t begin) {
     const std::size_t top = layout_.blocks.back();
     AddSquareDirectly(top / 2, begin, top, capacity_ + 1 - top);

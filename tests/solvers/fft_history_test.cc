@@ -112,13 +112,21 @@ HistorySetup RandomSetup(int dimension, std::size_t capacity, int num_kernels,
 using Case = std::tuple<int, std::size_t, std::size_t>;
 class FftHistoryAgreesWithDirect : public ::testing::TestWithParam<Case> {};
 
-TEST_P(FftHistoryAgreesWithDirect, AtEveryStepWithRandomWeightsAndTwoKernels) {
-  const auto [dimension, capacity, base_block] = GetParam();
+// CompareAtEveryStep with two kernels of random weights and random values, all uniform in
+// [-1, 1] from one generator seeded with `seed`.
+double CompareRandomAtEveryStep(const Case& c, unsigned seed, double tolerance) {
+  const auto [dimension, capacity, base_block] = c;
   const Mesh mesh = Mesh::Uniform(0.0, 1.0, std::max<std::size_t>(capacity, 1));
-  std::mt19937 rng(static_cast<unsigned>(1000 * dimension + capacity + base_block));
+  std::mt19937 rng(seed);
   const HistorySetup setup = RandomSetup(dimension, capacity, 2, &mesh, rng);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
-  const double worst = CompareAtEveryStep(setup, base_block, [&] { return u(rng); });
+  return CompareAtEveryStep(setup, base_block, [&] { return u(rng); }, tolerance);
+}
+
+TEST_P(FftHistoryAgreesWithDirect, AtEveryStepWithRandomWeightsAndTwoKernels) {
+  const auto [dimension, capacity, base_block] = GetParam();
+  const double worst = CompareRandomAtEveryStep(
+      GetParam(), static_cast<unsigned>(1000 * dimension + capacity + base_block), kTolerance);
   EXPECT_LE(worst, kTolerance);
   RecordProperty("worst_relative_error", std::to_string(worst));
 }
@@ -275,11 +283,8 @@ TEST(FftHistoryInputRing, EveryOutputAgreesWithDirectToRounding) {
         Case{1, 2048, 32}, Case{1, 2049, 32}, Case{3, 512, 1}, Case{3, 513, 8},
         Case{3, 511, 4}, Case{3, 384, 2}, Case{9, 256, 16}, Case{70, 257, 4},
         Case{2, 64, 32}, Case{2, 65, 32}, Case{2, 31, 32}}) {
-    const Mesh mesh = Mesh::Uniform(0.0, 1.0, capacity);
-    std::mt19937 rng(static_cast<unsigned>(7 * d + capacity + base_block));
-    const HistorySetup setup = RandomSetup(d, capacity, 2, &mesh, rng);
-    std::uniform_real_distribution<double> u(-1.0, 1.0);
-    const double worst = CompareAtEveryStep(setup, base_block, [&] { return u(rng); }, 1e-14);
+    const double worst = CompareRandomAtEveryStep(
+        {d, capacity, base_block}, static_cast<unsigned>(7 * d + capacity + base_block), 1e-14);
     EXPECT_LE(worst, 1e-14) << "d " << d << " capacity " << capacity << " r " << base_block;
   }
 }
@@ -345,7 +350,9 @@ TEST(FftHistoryEstimate, IsMonotoneInCapacityDimensionAndKernels) {
   // to the same estimate; below, every step grows it, and a larger step always does.
   const auto expect_grows = [](std::size_t smaller, std::size_t larger) {
     EXPECT_LE(smaller, larger);
-    if (larger < (std::size_t{2} << 20)) EXPECT_LT(smaller, larger);
+    if (larger < (std::size_t{2} << 20)) {
+      EXPECT_LT(smaller, larger);
+    }
   };
   for (int p = 10; p <= 24; ++p) {  // across a power of two a block size appears
     const std::size_t c = std::size_t{1} << p;
