@@ -29,15 +29,16 @@ namespace frode {
 // capacity 2^20) are summed directly when that is cheaper.
 //
 // Only the inputs still to be read are kept: every read is a run of the newest inputs (a
-// square's block, the near-diagonal part), so g_j lives in column j % R of a ring of R
-// columns, R the longest run read (the largest block size, at least r; proof in fft.cc,
-// StoredColumns). The top block size L_max has a single square, feeding the P =
-// C + 1 - L_max last outputs; when P <= 2 (capacity r 2^k or r 2^k + 1, e.g. N steps with
-// capacity N or N + 1) it is summed directly in two halves, the older one added to those
-// outputs as soon as it is complete (step L_max/2), so R = L_max/2 instead of L_max. Those
-// P outputs are the one place where the summation differs from summing the square in one
-// piece: they may differ from earlier versions in the last bits (two partial sums; 1e-15
-// relative on ABM's y_N at 2^16 steps); every other output is bit-identical.
+// square's block, the near-diagonal part), so g_j lives in column j % G of a ring of G
+// columns, G the longest run read (the largest block size, at least r; proof in fft.cc,
+// StoredColumns). The top block size L_top (the largest r 2^k <= C) has a single square,
+// feeding the P = C + 1 - L_top last outputs; when P <= 2 (capacity r 2^k or r 2^k + 1,
+// k >= 1, e.g. N steps with capacity N or N + 1) it is summed directly in two halves, the
+// older one added to those outputs as soon as it is complete (step L_top/2), so
+// G = L_top/2 instead of L_top. Those P outputs are the one place where the summation
+// differs from summing the square in one piece: they may differ from versions before the
+// ring (8304fd2) in the last bits (two partial sums; ABM's y_N at 2^16 steps moved by
+// 2.3e-15 relative); every other output is bit-identical.
 //
 // Work: O(N log^2 N) in total (each block size costs O(N d log L)), O(d r) per Sum
 // (repeated Sums at the same n cost the same and change nothing), at most one square

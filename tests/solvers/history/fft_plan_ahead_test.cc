@@ -46,6 +46,10 @@ constexpr std::uint64_t kRandomHistoryFingerprint = 0xbf52d16fc9b86588ull;
 // 0.42758357771381916 to 0.42758357771382016 (direct: ...905, both within 3e-15); every
 // other value kept the bits of cf85deb (0xfddf3abc6ec7e68f).
 constexpr std::uint64_t kRelaxation65536Fingerprint = 0xd913794616e954a1ull;
+// The sums n < 1024 of capacity 1025 (d = 3, r = 4) and n < 2048 of capacity 2048 (d = 1,
+// r = 32), recorded with 8304fd2's fft.cc, before the input ring.
+constexpr std::uint64_t kSplit1025Fingerprint = 0x757ac3ce28ff19d9ull;
+constexpr std::uint64_t kSplit2048Fingerprint = 0x700a0f64bac213dfull;
 
 // Two kernels of weights uniform in [-1, 1], drawn from `rng`.
 HistorySetup RandomSetup(int dimension, std::size_t capacity, const Mesh* mesh,
@@ -81,9 +85,10 @@ std::unique_ptr<HistoryConvolution> Create(const HistorySetup& setup, std::size_
   return history;
 }
 
-// Every sum of both kernels at every step, fed values uniform in [-1, 1] from `rng`, as a
-// fingerprint.
-std::uint64_t RunHistory(HistoryConvolution& history, std::size_t capacity, std::mt19937 rng) {
+// Every sum of both kernels at every step n < hashed (all by default), fed values uniform
+// in [-1, 1] from `rng`, as a fingerprint.
+std::uint64_t RunHistory(HistoryConvolution& history, std::size_t capacity, std::mt19937 rng,
+                         std::size_t hashed = SIZE_MAX) {
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   const int d = history.dimension();
   Eigen::VectorXd g(d), sum(d);
@@ -91,7 +96,8 @@ std::uint64_t RunHistory(HistoryConvolution& history, std::size_t capacity, std:
   for (std::size_t n = 0; n <= capacity; ++n) {
     for (int k = 0; k < 2; ++k) {
       history.Sum(k, sum);
-      for (int i = 0; i < d; ++i) f.Add(sum[i]);
+      if (n < hashed)
+        for (int i = 0; i < d; ++i) f.Add(sum[i]);
     }
     for (int i = 0; i < d; ++i) g[i] = u(rng);
     history.Append(g);
@@ -112,6 +118,24 @@ TEST(FftPlanAhead, SumsAreTheBitsRecordedBeforeThePlannerThreadExisted) {
     // The values continue the generator after the weights.
     EXPECT_EQ(RunHistory(*history, capacity, rng), kRandomHistoryFingerprint)
         << "planning " << static_cast<int>(planning);
+  }
+}
+
+// The input ring sums the top square of capacities r 2^k and r 2^k + 1 in two halves
+// (fft.h): every output before the top block size L_top keeps the bits it had before the
+// ring (recorded with 8304fd2's fft.cc), and the split outputs agree with direct to
+// rounding (fft_history_test.cc, FftHistoryInputRing.*).
+TEST(FftPlanAhead, TheSplitTopSquareLeavesEveryOtherSumAsRecordedBeforeTheRing) {
+  using Size = std::size_t;
+  for (const auto& [d, capacity, base_block, top, recorded] :
+       {std::tuple{3, Size{1025}, Size{4}, Size{1024}, kSplit1025Fingerprint},
+        std::tuple{1, Size{2048}, Size{32}, Size{2048}, kSplit2048Fingerprint}}) {
+    const Mesh mesh = Mesh::Uniform(0.0, 1.0, capacity);
+    const HistorySetup setup = RandomSetup(d, capacity, &mesh, 17);
+    auto history = Create(setup, base_block, FftPlanning::kInConstructor);
+    ASSERT_NE(history, nullptr);
+    const std::uint64_t sums = RunHistory(*history, capacity, std::mt19937(18), top);
+    EXPECT_EQ(sums, recorded) << "capacity " << capacity << ": 0x" << std::hex << sums;
   }
 }
 
