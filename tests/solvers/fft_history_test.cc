@@ -108,6 +108,20 @@ HistorySetup RandomSetup(int dimension, std::size_t capacity, int num_kernels,
   return setup;
 }
 
+// An fft history over `kernels` kernels of random weights (the mesh is read only by the
+// factory).
+std::unique_ptr<HistoryConvolution> MakeRandomFft(int dimension, std::size_t capacity,
+                                                  int kernels, std::size_t base_block,
+                                                  int threads, unsigned seed) {
+  const Mesh mesh = Mesh::Uniform(0.0, 1.0, std::max<std::size_t>(capacity, 1));
+  std::mt19937 rng(seed);
+  std::string error;
+  auto history = CreateFftHistoryConvolution(
+      RandomSetup(dimension, capacity, kernels, &mesh, rng), base_block, threads, &error);
+  EXPECT_NE(history, nullptr) << error;
+  return history;
+}
+
 // (dimension, capacity, base block)
 using Case = std::tuple<int, std::size_t, std::size_t>;
 class FftHistoryAgreesWithDirect : public ::testing::TestWithParam<Case> {};
@@ -165,12 +179,9 @@ TEST(FftHistory, AgreesWithDirectOnFractionalWeightsOverALongHistory) {
 
 TEST(FftHistory, RepeatedSumsAtTheSameStepAreIdenticalAndChangeNothing) {
   const std::size_t capacity = 300;
-  const Mesh mesh = Mesh::Uniform(0.0, 1.0, capacity);
-  std::mt19937 rng(11);
-  const HistorySetup setup = RandomSetup(3, capacity, 2, &mesh, rng);
-  std::string error;
-  auto fft = CreateFftHistoryConvolution(setup, 4, &error);
-  ASSERT_NE(fft, nullptr) << error;
+  auto fft = MakeRandomFft(3, capacity, 2, 4, 0, 11);
+  ASSERT_NE(fft, nullptr);
+  std::mt19937 rng(12);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   Eigen::VectorXd first(3), again(3), other(3);
   for (std::size_t n = 0; n < capacity; ++n) {
@@ -297,21 +308,16 @@ TEST(FftHistoryInputRing, EveryOutputAgreesWithDirectToRounding) {
 // B = 3 components x S = 2 512 + 2 rounded up to 1032 doubles.
 TEST(FftHistoryInputRing, AllocatesTheLongestReadInsteadOfEveryInput) {
   const std::size_t capacity = 1024;
-  const Mesh mesh = Mesh::Uniform(0.0, 1.0, capacity);
-  std::mt19937 rng(2);
-  const HistorySetup setup = RandomSetup(3, capacity, 2, &mesh, rng);
-  std::string error;
-  auto history = CreateFftHistoryConvolution(setup, 32, 1, &error);
-  ASSERT_NE(history, nullptr) << error;
+  auto history = MakeRandomFft(3, capacity, 2, 32, 1, 2);
+  ASSERT_NE(history, nullptr);
   const std::size_t spectra = 2 * ((32 + 1) + (64 + 1) + (128 + 1) + (256 + 1) + (512 + 1));
   const std::size_t doubles = 3 * 512 + 2 * 3 * 513 + 2 * 1025 + 2 * spectra + 2 * 3 * 1032;
   EXPECT_EQ(FftHistoryAllocatedBytes(*history), 8 * doubles);
   EXPECT_GE(EstimateFftHistoryBytes(3, capacity, 2), 8 * doubles);
   // Capacity 2^10 + 2 feeds three outputs from the top square, too many for the future
   // ring to hold at step 512 (fft.cc, SplitsTopSquare): it keeps 1024 inputs.
-  const HistorySetup wider = RandomSetup(3, capacity + 2, 2, &mesh, rng);
-  auto unsplit = CreateFftHistoryConvolution(wider, 32, 1, &error);
-  ASSERT_NE(unsplit, nullptr) << error;
+  auto unsplit = MakeRandomFft(3, capacity + 2, 2, 32, 1, 3);
+  ASSERT_NE(unsplit, nullptr);
   const std::size_t wider_doubles =
       3 * 1024 + 2 * 3 * 514 + 2 * 1027 + 2 * spectra + 2 * 3 * 1032;
   EXPECT_EQ(FftHistoryAllocatedBytes(*unsplit), 8 * wider_doubles);
@@ -321,12 +327,8 @@ TEST(FftHistoryInputRing, AllocatesTheLongestReadInsteadOfEveryInput) {
 // both are caller bugs and throw, as before the ring, instead of overwriting a live input.
 TEST(FftHistoryInputRing, AnAppendOrSumBeyondTheCapacityThrows) {
   for (std::size_t capacity : {std::size_t{0}, std::size_t{40}, std::size_t{64}}) {
-    const Mesh mesh = Mesh::Uniform(0.0, 1.0, std::max<std::size_t>(capacity, 1));
-    std::mt19937 rng(4);
-    const HistorySetup setup = RandomSetup(2, capacity, 1, &mesh, rng);
-    std::string error;
-    auto history = CreateFftHistoryConvolution(setup, 8, &error);
-    ASSERT_NE(history, nullptr) << error;
+    auto history = MakeRandomFft(2, capacity, 1, 8, 0, 4);
+    ASSERT_NE(history, nullptr);
     Eigen::VectorXd g = Eigen::VectorXd::Ones(2), out(2);
     for (std::size_t n = 0; n < capacity; ++n) history->Append(g);
     history->Sum(0, out);  // n = capacity: the last output
