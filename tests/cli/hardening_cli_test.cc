@@ -161,22 +161,23 @@ constexpr bool kSanitizedBuild = false;
 TEST(HardeningMemory, OutOfMemoryNamesWhatWasBeingAllocated) {
   if (kSanitizedBuild) GTEST_SKIP() << "ulimit -v leaves no room for the sanitizer's shadow memory";
   // Under a 1 GiB address space: the heat problem's 2e9-point grid cannot be built (it
-  // printed std::bad_alloc), and 20000 components x 4097 points of solution and history,
-  // which the estimate is told fit (--memory-limit), cannot be stored.
+  // printed std::bad_alloc), and the fft history of 40000 components x 4097 points (its
+  // inputs' ring and its future contributions, 2 x 656 MB; without --out the trajectory
+  // is not stored), which the estimate is told fits (--memory-limit), cannot be held.
   const std::string limit = "ulimit -v 1048576; exec " + std::string(FRODE_BINARY);
   const auto build = RunShell(limit + " solve --quiet --problem heat --nx 2000000000");
   EXPECT_EQ(build.exit_code, 1);
   EXPECT_NE(build.err.find("out of memory while building problem 'heat' (--nx 2000000000)"),
             std::string::npos) << build.err;
-  const auto solve = RunShell(limit + " solve --quiet --problem heat --nx 20000 --h 2^-12 --memory-limit 1e18");
+  const auto solve = RunShell(limit + " solve --quiet --problem heat --nx 40000 --h 2^-12 --memory-limit 1e18");
   EXPECT_EQ(solve.exit_code, 1);
   EXPECT_EQ(solve.err.find("std::bad_alloc"), std::string::npos) << solve.err;
   const bool named =
-      solve.err.find("out of memory while solving 'heat' (20000 components, 4096 steps") != std::string::npos ||
-      solve.err.find("allocating the solution storage failed (4096 steps x 20000 components)") != std::string::npos ||
-      solve.err.find("out of memory while allocating the scheme's history and weights (20000 "
+      solve.err.find("out of memory while solving 'heat' (40000 components, 4096 steps") != std::string::npos ||
+      solve.err.find("allocating the solution storage failed (4096 steps x 40000 components)") != std::string::npos ||
+      solve.err.find("out of memory while allocating the scheme's history and weights (40000 "
                      "components, 4096 steps") != std::string::npos ||
-      solve.err.find("out of memory while stepping (20000 components, 4096 steps") != std::string::npos;
+      solve.err.find("out of memory while stepping (40000 components, 4096 steps") != std::string::npos;
   EXPECT_TRUE(named) << solve.err;
 }
 
