@@ -8,25 +8,61 @@ namespace {
 // Below this index the series in 1/k would converge slowly and the closed form in long
 // double is used instead (see PowerTangentGap).
 constexpr double kSeriesIndex = 8.0;
+constexpr int kSeriesTerms = 40;
 
-// sum_{i>=2} C(1+a, i) y^i for |y| <= 1/8, or only its even terms (the odd ones cancel in
-// R(a, y) + R(a, -y)). |C(1+a, i+1) / C(1+a, i)| = |a + 1 - i| / (i + 1) <= 1 for
-// a in (0, 2], so each term is at most |y| <= 1/8 of the one before and the tail after a
-// term is at most 1/7 of it: stopping at 1e-17 relative truncates below eps / 10.
-double RemainderSeries(double a, double y, bool even_terms_only) {
-  double binom = 0.5 * (1.0 + a) * a;  // C(1+a, 2), with a itself: exact for small a
-  double power = y * y;
-  double sum = 0.0;
-  for (int i = 2; i < 40; ++i) {
-    if (!even_terms_only || i % 2 == 0) {
-      const double term = binom * power;
-      sum += term;
-      if (std::abs(term) <= 1e-17 * std::abs(sum)) break;
-    }
-    binom *= (a - (i - 1)) / (i + 1.0);  // C(1+a, i+1) / C(1+a, i) = (1 + a - i) / (i + 1)
-    power *= y;
+// The terms C(1+a, i) y^i, i = 2, 3, ..., of R(a, y) = sum_{i>=2} C(1+a, i) y^i, |y| <= 1/8.
+// |C(1+a, i+1) / C(1+a, i)| = |a + 1 - i| / (i + 1) <= 1 for a in (0, 2], so each term is
+// at most |y| <= 1/8 of the one before and the tail after a term is at most 1/7 of it.
+class RemainderTerms {
+ public:
+  RemainderTerms(double a, double y) : a_(a), y_(y), binom_(0.5 * (1.0 + a) * a), power_(y * y) {}
+  int index() const { return i_; }
+  double term() const { return binom_ * power_; }
+  void Next() {
+    binom_ *= (a_ - (i_ - 1)) / (i_ + 1.0);  // C(1+a, i+1) / C(1+a, i) = (1 + a - i) / (i + 1)
+    power_ *= y_;
+    ++i_;
   }
-  return sum;
+
+ private:
+  double a_, y_;
+  double binom_;  // C(1+a, 2) = (1+a) a / 2, with a itself: exact for small a
+  double power_;
+  int i_ = 2;
+};
+
+// A partial sum of such terms that stops once a term is below 1e-17 of it: by the bound
+// above the truncation is below eps / 10.
+struct StoppingSum {
+  void Add(double term) {
+    if (done) return;
+    sum += term;
+    done = std::abs(term) <= 1e-17 * std::abs(sum);
+  }
+  double sum = 0.0;
+  bool done = false;
+};
+
+// sum_{i>=2} C(1+a, i) y^i, or only its even terms (the odd ones cancel in
+// R(a, y) + R(a, -y)).
+double RemainderSeries(double a, double y, bool even_terms_only) {
+  StoppingSum sum;
+  for (RemainderTerms t(a, y); t.index() < kSeriesTerms && !sum.done; t.Next())
+    if (!even_terms_only || t.index() % 2 == 0) sum.Add(t.term());
+  return sum.sum;
+}
+
+// Both sums of RemainderSeries from one run of the terms.
+struct SeriesPair {
+  double all_terms, even_terms;
+};
+SeriesPair RemainderSeriesPair(double a, double y) {
+  StoppingSum all, even;
+  for (RemainderTerms t(a, y); t.index() < kSeriesTerms && !(all.done && even.done); t.Next()) {
+    all.Add(t.term());
+    if (t.index() % 2 == 0) even.Add(t.term());
+  }
+  return {all.sum, even.sum};
 }
 
 // R(a, y) = (1 + y) expm1(a log1p(y)) - a y in long double, for |y| > 1/8, y >= -1: the
@@ -36,12 +72,24 @@ long double RemainderClosedForm(long double a, long double y) {
   return (1.0L + y) * std::expm1(a * std::log1p(y)) - a * y;
 }
 
+// The series forms, given k^p or k^a: each is written once here, whether the power comes
+// from pow or from an IntegerPowers table.
+// k^p - (k-1)^p for k > 1: k^p (1 - (1 - 1/k)^p) with no cancellation.
+double DifferenceAbove1(double p, double k, double k_power) {
+  return -k_power * std::expm1(p * std::log1p(-1.0 / k));
+}
+// x^{a+1} R(a, s) from x^a and the series R.
+double GapFromSeries(double x, double x_power, double series) { return x * x_power * series; }
+// G(a, k, 1) + G(a, k, -1) = 2 k^{a+1} (even part of R(a, 1/k)).
+double SecondDifferenceFromSeries(double k, double k_power, double even_series) {
+  return 2.0 * k * k_power * even_series;
+}
+
 }  // namespace
 
 double PowerDifference(double p, double k) {
   if (k <= 1.0) return std::pow(k, p) - std::pow(k - 1.0, p);
-  // k^p (1 - (1 - 1/k)^p) with no cancellation.
-  return -std::pow(k, p) * std::expm1(p * std::log1p(-1.0 / k));
+  return DifferenceAbove1(p, k, std::pow(k, p));
 }
 
 double PowerIncrement(double p, double b, double tau) {
@@ -53,8 +101,9 @@ double PowerTangentGap(double a, double k, int s) { return PowerGap(a, k, s); }
 
 double PowerGap(double a, double x, double tau) {
   if (x <= 0.0) return tau * std::pow(tau, a);  // tau^{a+1} without rounding 1 + a
-  const double x_power = x * std::pow(x, a);     // x^{a+1}
-  if (std::abs(tau) * kSeriesIndex <= x) return x_power * RemainderSeries(a, tau / x, false);
+  const double x_power = std::pow(x, a);
+  if (std::abs(tau) * kSeriesIndex <= x)
+    return GapFromSeries(x, x_power, RemainderSeries(a, tau / x, false));
   const long double y = static_cast<long double>(tau) / static_cast<long double>(x);
   return static_cast<double>(static_cast<long double>(x) *
                              std::pow(static_cast<long double>(x), static_cast<long double>(a)) *
@@ -63,8 +112,27 @@ double PowerGap(double a, double x, double tau) {
 
 double PowerSecondDifference(double a, double k) {
   // G(a, k, 1) + G(a, k, -1); for k >= 8 as one series of the even terms (one pow, not two).
-  if (k >= kSeriesIndex) return 2.0 * k * std::pow(k, a) * RemainderSeries(a, 1.0 / k, true);
+  if (k >= kSeriesIndex)
+    return SecondDifferenceFromSeries(k, std::pow(k, a), RemainderSeries(a, 1.0 / k, true));
   return PowerTangentGap(a, k, 1) + PowerTangentGap(a, k, -1);
+}
+
+IntegerPowers::IntegerPowers(double a, std::size_t max_index) : a_(a), powers_(max_index + 1) {
+  for (std::size_t k = 0; k <= max_index; ++k) powers_[k] = std::pow(static_cast<double>(k), a);
+}
+
+double PowerDifference(const IntegerPowers& powers, std::size_t k) {
+  if (k <= 1) return powers[k] - powers[k - 1];
+  return DifferenceAbove1(powers.exponent(), static_cast<double>(k), powers[k]);
+}
+
+SecondDifferenceAndGap PowerSecondDifferenceAndGap(const IntegerPowers& powers, std::size_t k) {
+  const double a = powers.exponent(), x = static_cast<double>(k);
+  // The closed forms below the series index (seven k): nothing there to share.
+  if (x < kSeriesIndex) return {PowerSecondDifference(a, x), PowerTangentGap(a, x, 1)};
+  const SeriesPair series = RemainderSeriesPair(a, 1.0 / x);
+  return {SecondDifferenceFromSeries(x, powers[k], series.even_terms),
+          GapFromSeries(x, powers[k], series.all_terms)};
 }
 
 }  // namespace frode

@@ -1,6 +1,9 @@
 #ifndef FRODE_SOLVERS_SCHEMES_POWER_DIFFERENCES_H_
 #define FRODE_SOLVERS_SCHEMES_POWER_DIFFERENCES_H_
 
+#include <cstddef>
+#include <vector>
+
 namespace frode {
 
 // Differences of powers from which every product-integration, ABM and L1 weight is built,
@@ -55,6 +58,37 @@ double PowerGap(double a, double x, double tau);
 // (k+1)^{a+1} - 2 k^{a+1} + (k-1)^{a+1} = G(a, k, +1) + G(a, k, -1) for k >= 1,
 // a in (0, 2]: a sum of two positive terms, so it cancels at no k.
 double PowerSecondDifference(double a, double k);
+
+// k^a = std::pow(k, a) for the integers k = 0..max_index. The uniform-mesh weight builders
+// need the same k^a up to three times per k (the rectangle difference, the trapezoid
+// second difference and its first-node gap), and pow is most of their cost: the overloads
+// below take it from the table and otherwise evaluate the same expressions as the
+// functions above, so their results have the same bits (tests/solvers/
+// power_table_test.cc compares them with memcmp).
+class IntegerPowers {
+ public:
+  IntegerPowers(double a, std::size_t max_index);
+  double exponent() const { return a_; }
+  std::size_t max_index() const { return powers_.size() - 1; }
+  double operator[](std::size_t k) const { return powers_[k]; }
+
+ private:
+  double a_;
+  std::vector<double> powers_;
+};
+
+// PowerDifference(powers.exponent(), k), bit for bit, for 1 <= k <= powers.max_index().
+double PowerDifference(const IntegerPowers& powers, std::size_t k);
+
+// The trapezoid's interior weight and its first-node gap at one index k >= 1:
+// PowerSecondDifference(a, k) and PowerTangentGap(a, k, +1), bit for bit, a =
+// powers.exponent(). For k >= 8 both are series in 1/k with the same terms (the second
+// difference keeps only the even ones), summed in one pass, each sum with its own stop.
+struct SecondDifferenceAndGap {
+  double second_difference;
+  double gap_plus;
+};
+SecondDifferenceAndGap PowerSecondDifferenceAndGap(const IntegerPowers& powers, std::size_t k);
 
 }  // namespace frode
 

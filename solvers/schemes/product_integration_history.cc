@@ -28,10 +28,14 @@ bool ProductIntegrationHistory::Initialize(const Eigen::VectorXd& orders, const 
   const std::size_t capacity = mesh.reserved_steps() + 1;
   const int d = static_cast<int>(orders.size());
 
+  node_zero_.assign(rules.size(), {});
   const bool ok = history_.Initialize(
       history, mesh, orders, capacity,
       [&](double alpha) {
         std::vector<HistoryKernel> kernels(rules.size());
+        // k^alpha once for every rule of this order (k <= capacity + 1: the right rectangle's
+        // shifted lags).
+        const IntegerPowers powers(alpha, mesh.is_uniform() ? capacity + 1 : 0);
         for (std::size_t r = 0; r < rules.size(); ++r) {
           std::vector<double>& lag = kernels[r].lag;
           // Every rule is (1/Gamma(a)) integral (t_n - s)^{a-1} phi_j(s) ds (DFF 2002): the
@@ -47,20 +51,10 @@ bool ProductIntegrationHistory::Initialize(const Eigen::VectorXd& orders, const 
             kernels[r].weight = [w](std::size_t n, std::size_t j) { return w.Weight(n, j); };
             continue;
           }
-          switch (rules[r]) {
-            case Rule::kLeftRectangle:
-              lag = RectangleLagWeights(alpha, h_, capacity);
-              break;
-            case Rule::kRightRectangle: {
-              // Node j < n weighs like the left rule's node j - 1: shift by one lag.
-              const std::vector<double> rect = RectangleLagWeights(alpha, h_, capacity + 1);
-              lag.assign(rect.begin() + 1, rect.end());
-              break;
-            }
-            case Rule::kTrapezoid:
-              lag = TrapezoidLagWeights(alpha, h_, capacity);
-              break;
-          }
+          ToeplitzWeights weights = UniformWeights(rules[r], powers, capacity);
+          lag = std::move(weights.lag);
+          // GroupedHistory builds the groups in groups() order, so the tables line up with them.
+          node_zero_[r].push_back(std::move(weights.node_zero));
         }
         return kernels;
       },
@@ -90,19 +84,14 @@ void ProductIntegrationHistory::Append(const Eigen::VectorXd& g) {
   history_.Append(g);
 }
 
-double ProductIntegrationHistory::NodeZeroCorrection(int rule, double alpha, std::size_t n) const {
-  // Weights in units of the rule's local weight (h^a/Gamma(a+1) or h^a/Gamma(a+2)).
-  switch (rules_[rule]) {
-    case Rule::kLeftRectangle:
-      return 0.0;  // node 0 is Toeplitz too
-    case Rule::kRightRectangle:
-      // The convolution gave node 0 the shifted lag (n+1)^a - n^a; its true weight is 0.
-      return -PowerDifference(alpha, static_cast<double>(n) + 1.0);
-    case Rule::kTrapezoid:
-      // The convolution gave node 0 the interior weight; DFF eq. (3.7) has its own.
-      return TrapezoidFirstNodeCorrection(alpha, n);
+ToeplitzWeights ProductIntegrationHistory::UniformWeights(Rule rule, const IntegerPowers& powers,
+                                                          std::size_t capacity) const {
+  switch (rule) {
+    case Rule::kLeftRectangle: return LeftRectangleWeights(powers, h_, capacity);
+    case Rule::kRightRectangle: return RightRectangleWeights(powers, h_, capacity);
+    case Rule::kTrapezoid: return TrapezoidWeights(powers, h_, capacity);
   }
-  return 0.0;
+  return {};
 }
 
 KernelForm::Basis ProductIntegrationHistory::BasisOf(Rule rule) {
@@ -133,18 +122,22 @@ void ProductIntegrationHistory::Sum(int rule, Eigen::VectorXd& out) {
     return;
   }
   // One correction per order group (not per component: heat has 10^4 components).
-  for (const OrderGroup& group : history_.groups()) {
-    const double correction = NodeZeroCorrection(rule, group.alpha, n);
-    for (int i : group.components) out[i] += correction * local_weight_[rule][i] * g0_[i];
+  const std::vector<OrderGroup>& groups = history_.groups();
+  for (std::size_t g = 0; g < groups.size(); ++g) {
+    const double correction = node_zero_[rule][g][n];
+    for (int i : groups[g].components) out[i] += correction * local_weight_[rule][i] * g0_[i];
   }
 }
 
 std::size_t ProductIntegrationHistory::EstimateBytes(const Eigen::VectorXd& alpha,
                                                      std::size_t num_steps, HistoryType history,
                                                      int num_rules) {
-  // The convolution's storage, plus g_0 and the local weights.
+  // The convolution's storage, plus g_0 and the local weights, plus (uniform mesh) each
+  // rule's node-0 table per order group and the table of powers they are built from.
+  const std::size_t groups = GroupByOrder(alpha).size();
   return GroupedHistory::EstimateBytes(history, alpha, num_steps + 1, num_rules) +
-         sizeof(double) * static_cast<std::size_t>(alpha.size()) * (1 + num_rules);
+         sizeof(double) * static_cast<std::size_t>(alpha.size()) * (1 + num_rules) +
+         sizeof(double) * (num_steps + 3) * (groups * num_rules + 1);
 }
 
 }  // namespace frode

@@ -9,6 +9,7 @@
 #include "frode/solvers/history/grouped_history.h"
 #include "frode/solvers/scheme.h"
 #include "frode/solvers/schemes/nonuniform_weights.h"
+#include "frode/solvers/schemes/product_integration_weights.h"
 
 namespace frode {
 
@@ -50,9 +51,9 @@ class ProductIntegrationHistory {
                                    HistoryType history, int num_rules);
 
  private:
-  // (true weight - weight the convolution applied) of node 0 at n, in units of the rule's
-  // local weight.
-  double NodeZeroCorrection(int rule, double alpha, std::size_t n) const;
+  // One rule's lags and node-0 corrections on the uniform mesh.
+  ToeplitzWeights UniformWeights(Rule rule, const IntegerPowers& powers,
+                                 std::size_t capacity) const;
 
   static KernelForm::Basis BasisOf(Rule rule);
 
@@ -60,6 +61,10 @@ class ProductIntegrationHistory {
   const Mesh* mesh_ = nullptr;
   // Non-uniform mesh: the weights of each rule, per order group.
   std::vector<std::vector<NonuniformProductWeights>> nonuniform_;
+  // Uniform mesh: node_zero_[rule][group][n], (true weight - weight the convolution
+  // applied) of node 0 at step n in units of the rule's local weight, tabulated with the
+  // lags (ToeplitzWeights) rather than evaluated per step.
+  std::vector<std::vector<std::vector<double>>> node_zero_;
   GroupedHistory history_;
   double h_ = 0.0;
   std::vector<Eigen::VectorXd> local_weight_;

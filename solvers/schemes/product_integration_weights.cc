@@ -5,20 +5,11 @@
 namespace frode {
 
 std::vector<double> RectangleLagWeights(double alpha, double h, std::size_t capacity) {
-  std::vector<double> lag(capacity + 1, 0.0);
-  const double scale = std::pow(h, alpha) / std::tgamma(alpha + 1.0);
-  for (std::size_t k = 1; k <= capacity; ++k)
-    lag[k] = scale * PowerDifference(alpha, static_cast<double>(k));
-  return lag;
+  return LeftRectangleWeights(IntegerPowers(alpha, capacity), h, capacity).lag;
 }
 
 std::vector<double> TrapezoidLagWeights(double alpha, double h, std::size_t capacity) {
-  std::vector<double> lag(capacity + 1, 0.0);
-  const double scale = std::pow(h, alpha) / std::tgamma(alpha + 2.0);
-  lag[0] = scale;
-  for (std::size_t k = 1; k <= capacity; ++k)
-    lag[k] = scale * PowerSecondDifference(alpha, static_cast<double>(k));
-  return lag;
+  return TrapezoidWeights(IntegerPowers(alpha, capacity), h, capacity).lag;
 }
 
 double TrapezoidFirstNodeWeight(double alpha, std::size_t n) {
@@ -27,6 +18,50 @@ double TrapezoidFirstNodeWeight(double alpha, std::size_t n) {
 
 double TrapezoidFirstNodeCorrection(double alpha, std::size_t n) {
   return -PowerTangentGap(alpha, static_cast<double>(n), 1);
+}
+
+namespace {
+
+// scale (k^a - (k-1)^a) for k = 1..last, lag[0] = 0: the rectangle lags.
+std::vector<double> RectangleLags(const IntegerPowers& powers, double scale, std::size_t last) {
+  std::vector<double> lag(last + 1, 0.0);
+  for (std::size_t k = 1; k <= last; ++k) lag[k] = scale * PowerDifference(powers, k);
+  return lag;
+}
+
+double RectangleScale(double alpha, double h) {
+  return std::pow(h, alpha) / std::tgamma(alpha + 1.0);
+}
+
+}  // namespace
+
+ToeplitzWeights LeftRectangleWeights(const IntegerPowers& powers, double h, std::size_t capacity) {
+  return {RectangleLags(powers, RectangleScale(powers.exponent(), h), capacity), {}};
+}
+
+ToeplitzWeights RightRectangleWeights(const IntegerPowers& powers, double h, std::size_t capacity) {
+  // The unscaled differences once: node 0's correction is the negated shifted lag.
+  const std::vector<double> differences = RectangleLags(powers, 1.0, capacity + 1);
+  const double scale = RectangleScale(powers.exponent(), h);
+  ToeplitzWeights w{std::vector<double>(capacity + 1), std::vector<double>(capacity + 1)};
+  for (std::size_t k = 0; k <= capacity; ++k) w.lag[k] = scale * differences[k + 1];
+  // The convolution gave node 0 the shifted lag (n+1)^a - n^a; its true weight is 0.
+  for (std::size_t n = 0; n <= capacity; ++n) w.node_zero[n] = -differences[n + 1];
+  return w;
+}
+
+ToeplitzWeights TrapezoidWeights(const IntegerPowers& powers, double h, std::size_t capacity) {
+  const double alpha = powers.exponent();
+  std::vector<double> lag(capacity + 1, 0.0), node_zero(capacity + 1, 0.0);
+  const double scale = std::pow(h, alpha) / std::tgamma(alpha + 2.0);
+  lag[0] = scale;
+  for (std::size_t k = 1; k <= capacity; ++k) {
+    // The convolution gave node 0 the interior weight; DFF eq. (3.7) has its own.
+    const SecondDifferenceAndGap weights = PowerSecondDifferenceAndGap(powers, k);
+    lag[k] = scale * weights.second_difference;
+    node_zero[k] = -weights.gap_plus;
+  }
+  return {std::move(lag), std::move(node_zero)};
 }
 
 }  // namespace frode
