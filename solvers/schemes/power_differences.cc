@@ -8,26 +8,33 @@ namespace {
 // Below this index the series in 1/k would converge slowly and the closed form in long
 // double is used instead (see PowerTangentGap).
 constexpr double kSeriesIndex = 8.0;
-constexpr int kSeriesTerms = 40;
+constexpr int kSeriesTerms = PowerTable::kSeriesTerms;
 
 // The terms C(1+a, i) y^i, i = 2, 3, ..., of R(a, y) = sum_{i>=2} C(1+a, i) y^i, |y| <= 1/8.
 // |C(1+a, i+1) / C(1+a, i)| = |a + 1 - i| / (i + 1) <= 1 for a in (0, 2], so each term is
 // at most |y| <= 1/8 of the one before and the tail after a term is at most 1/7 of it.
+double FirstBinomial(double a) { return 0.5 * (1.0 + a) * a; }  // C(1+a, 2), exact for small a
+// C(1+a, i+1) from C(1+a, i): the ratio (1 + a - i) / (i + 1).
+double NextBinomial(double a, int i, double binom) { return binom * ((a - (i - 1)) / (i + 1.0)); }
+
 class RemainderTerms {
  public:
-  RemainderTerms(double a, double y) : a_(a), y_(y), binom_(0.5 * (1.0 + a) * a), power_(y * y) {}
+  RemainderTerms(double a, double y) : a_(a), y_(y), binom_(FirstBinomial(a)), power_(y * y) {}
+  // With the coefficients of PowerTable::binomials() instead of the recurrence.
+  RemainderTerms(const double* binomials, double y)
+      : y_(y), binomials_(binomials), binom_(binomials[2]), power_(y * y) {}
   int index() const { return i_; }
   double term() const { return binom_ * power_; }
   void Next() {
-    binom_ *= (a_ - (i_ - 1)) / (i_ + 1.0);  // C(1+a, i+1) / C(1+a, i) = (1 + a - i) / (i + 1)
+    binom_ = binomials_ != nullptr ? binomials_[i_ + 1] : NextBinomial(a_, i_, binom_);
     power_ *= y_;
     ++i_;
   }
 
  private:
-  double a_, y_;
-  double binom_;  // C(1+a, 2) = (1+a) a / 2, with a itself: exact for small a
-  double power_;
+  double a_ = 0.0, y_;
+  const double* binomials_ = nullptr;
+  double binom_, power_;
   int i_ = 2;
 };
 
@@ -56,9 +63,9 @@ double RemainderSeries(double a, double y, bool even_terms_only) {
 struct SeriesPair {
   double all_terms, even_terms;
 };
-SeriesPair RemainderSeriesPair(double a, double y) {
+SeriesPair RemainderSeriesPair(const double* binomials, double y) {
   StoppingSum all, even;
-  for (RemainderTerms t(a, y); t.index() < kSeriesTerms && !(all.done && even.done); t.Next()) {
+  for (RemainderTerms t(binomials, y); t.index() < kSeriesTerms && !(all.done && even.done); t.Next()) {
     all.Add(t.term());
     if (t.index() % 2 == 0) even.Add(t.term());
   }
@@ -73,7 +80,7 @@ long double RemainderClosedForm(long double a, long double y) {
 }
 
 // The series forms, given k^p or k^a: each is written once here, whether the power comes
-// from pow or from an IntegerPowers table.
+// from pow or from an PowerTable table.
 // k^p - (k-1)^p for k > 1: k^p (1 - (1 - 1/k)^p) with no cancellation.
 double DifferenceAbove1(double p, double k, double k_power) {
   return -k_power * std::expm1(p * std::log1p(-1.0 / k));
@@ -117,20 +124,22 @@ double PowerSecondDifference(double a, double k) {
   return PowerTangentGap(a, k, 1) + PowerTangentGap(a, k, -1);
 }
 
-IntegerPowers::IntegerPowers(double a, std::size_t max_index) : a_(a), powers_(max_index + 1) {
+PowerTable::PowerTable(double a, std::size_t max_index) : a_(a), powers_(max_index + 1) {
   for (std::size_t k = 0; k <= max_index; ++k) powers_[k] = std::pow(static_cast<double>(k), a);
+  binomials_[2] = FirstBinomial(a);
+  for (int i = 2; i < kSeriesTerms; ++i) binomials_[i + 1] = NextBinomial(a, i, binomials_[i]);
 }
 
-double PowerDifference(const IntegerPowers& powers, std::size_t k) {
+double PowerDifference(const PowerTable& powers, std::size_t k) {
   if (k <= 1) return powers[k] - powers[k - 1];
   return DifferenceAbove1(powers.exponent(), static_cast<double>(k), powers[k]);
 }
 
-SecondDifferenceAndGap PowerSecondDifferenceAndGap(const IntegerPowers& powers, std::size_t k) {
+SecondDifferenceAndGap PowerSecondDifferenceAndGap(const PowerTable& powers, std::size_t k) {
   const double a = powers.exponent(), x = static_cast<double>(k);
   // The closed forms below the series index (seven k): nothing there to share.
   if (x < kSeriesIndex) return {PowerSecondDifference(a, x), PowerTangentGap(a, x, 1)};
-  const SeriesPair series = RemainderSeriesPair(a, 1.0 / x);
+  const SeriesPair series = RemainderSeriesPair(powers.binomials(), 1.0 / x);
   return {SecondDifferenceFromSeries(x, powers[k], series.even_terms),
           GapFromSeries(x, powers[k], series.all_terms)};
 }

@@ -1,6 +1,7 @@
 #ifndef FRODE_SOLVERS_SCHEMES_POWER_DIFFERENCES_H_
 #define FRODE_SOLVERS_SCHEMES_POWER_DIFFERENCES_H_
 
+#include <array>
 #include <cstddef>
 #include <vector>
 
@@ -59,26 +60,34 @@ double PowerGap(double a, double x, double tau);
 // a in (0, 2]: a sum of two positive terms, so it cancels at no k.
 double PowerSecondDifference(double a, double k);
 
-// k^a = std::pow(k, a) for the integers k = 0..max_index. The uniform-mesh weight builders
-// need the same k^a up to three times per k (the rectangle difference, the trapezoid
-// second difference and its first-node gap), and pow is most of their cost: the overloads
-// below take it from the table and otherwise evaluate the same expressions as the
-// functions above, so their results have the same bits (tests/solvers/
+// What the uniform-mesh weights need that depends on a alone or on k alone: k^a =
+// std::pow(k, a) for the integers k = 0..max_index, and the binomial coefficients
+// C(1+a, i) of the gap series. The weight builders need the same k^a up to three times per
+// k (the rectangle difference, the trapezoid second difference and its first-node gap),
+// and pow is most of their cost; the series needs the same coefficients at every k. The
+// overloads below take both from the table and otherwise evaluate the same expressions as
+// the functions above, so their results have the same bits (tests/solvers/
 // power_table_test.cc compares them with memcmp).
-class IntegerPowers {
+class PowerTable {
  public:
-  IntegerPowers(double a, std::size_t max_index);
+  // Enough for the series: its terms fall by 1/8 at least, so it stops long before.
+  static constexpr int kSeriesTerms = 40;
+
+  PowerTable(double a, std::size_t max_index);
   double exponent() const { return a_; }
   std::size_t max_index() const { return powers_.size() - 1; }
   double operator[](std::size_t k) const { return powers_[k]; }
+  // C(1+a, i) for i = 2..kSeriesTerms, by the recurrence the scalar series uses.
+  const double* binomials() const { return binomials_.data(); }
 
  private:
   double a_;
   std::vector<double> powers_;
+  std::array<double, kSeriesTerms + 1> binomials_{};
 };
 
 // PowerDifference(powers.exponent(), k), bit for bit, for 1 <= k <= powers.max_index().
-double PowerDifference(const IntegerPowers& powers, std::size_t k);
+double PowerDifference(const PowerTable& powers, std::size_t k);
 
 // The trapezoid's interior weight and its first-node gap at one index k >= 1:
 // PowerSecondDifference(a, k) and PowerTangentGap(a, k, +1), bit for bit, a =
@@ -88,7 +97,7 @@ struct SecondDifferenceAndGap {
   double second_difference;
   double gap_plus;
 };
-SecondDifferenceAndGap PowerSecondDifferenceAndGap(const IntegerPowers& powers, std::size_t k);
+SecondDifferenceAndGap PowerSecondDifferenceAndGap(const PowerTable& powers, std::size_t k);
 
 }  // namespace frode
 

@@ -35,7 +35,7 @@ bool ProductIntegrationHistory::Initialize(const Eigen::VectorXd& orders, const 
         std::vector<HistoryKernel> kernels(rules.size());
         // k^alpha once for every rule of this order (k <= capacity + 1: the right rectangle's
         // shifted lags).
-        const IntegerPowers powers(alpha, mesh.is_uniform() ? capacity + 1 : 0);
+        const PowerTable powers(alpha, mesh.is_uniform() ? capacity + 1 : 0);
         for (std::size_t r = 0; r < rules.size(); ++r) {
           std::vector<double>& lag = kernels[r].lag;
           // Every rule is (1/Gamma(a)) integral (t_n - s)^{a-1} phi_j(s) ds (DFF 2002): the
@@ -84,7 +84,7 @@ void ProductIntegrationHistory::Append(const Eigen::VectorXd& g) {
   history_.Append(g);
 }
 
-ToeplitzWeights ProductIntegrationHistory::UniformWeights(Rule rule, const IntegerPowers& powers,
+ToeplitzWeights ProductIntegrationHistory::UniformWeights(Rule rule, const PowerTable& powers,
                                                           std::size_t capacity) const {
   switch (rule) {
     case Rule::kLeftRectangle: return LeftRectangleWeights(powers, h_, capacity);

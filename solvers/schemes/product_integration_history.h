@@ -52,7 +52,7 @@ class ProductIntegrationHistory {
 
  private:
   // One rule's lags and node-0 corrections on the uniform mesh.
-  ToeplitzWeights UniformWeights(Rule rule, const IntegerPowers& powers,
+  ToeplitzWeights UniformWeights(Rule rule, const PowerTable& powers,
                                  std::size_t capacity) const;
 
   static KernelForm::Basis BasisOf(Rule rule);

@@ -5,11 +5,11 @@
 namespace frode {
 
 std::vector<double> RectangleLagWeights(double alpha, double h, std::size_t capacity) {
-  return LeftRectangleWeights(IntegerPowers(alpha, capacity), h, capacity).lag;
+  return LeftRectangleWeights(PowerTable(alpha, capacity), h, capacity).lag;
 }
 
 std::vector<double> TrapezoidLagWeights(double alpha, double h, std::size_t capacity) {
-  return TrapezoidWeights(IntegerPowers(alpha, capacity), h, capacity).lag;
+  return TrapezoidWeights(PowerTable(alpha, capacity), h, capacity).lag;
 }
 
 double TrapezoidFirstNodeWeight(double alpha, std::size_t n) {
@@ -23,7 +23,7 @@ double TrapezoidFirstNodeCorrection(double alpha, std::size_t n) {
 namespace {
 
 // scale (k^a - (k-1)^a) for k = 1..last, lag[0] = 0: the rectangle lags.
-std::vector<double> RectangleLags(const IntegerPowers& powers, double scale, std::size_t last) {
+std::vector<double> RectangleLags(const PowerTable& powers, double scale, std::size_t last) {
   std::vector<double> lag(last + 1, 0.0);
   for (std::size_t k = 1; k <= last; ++k) lag[k] = scale * PowerDifference(powers, k);
   return lag;
@@ -35,11 +35,11 @@ double RectangleScale(double alpha, double h) {
 
 }  // namespace
 
-ToeplitzWeights LeftRectangleWeights(const IntegerPowers& powers, double h, std::size_t capacity) {
+ToeplitzWeights LeftRectangleWeights(const PowerTable& powers, double h, std::size_t capacity) {
   return {RectangleLags(powers, RectangleScale(powers.exponent(), h), capacity), {}};
 }
 
-ToeplitzWeights RightRectangleWeights(const IntegerPowers& powers, double h, std::size_t capacity) {
+ToeplitzWeights RightRectangleWeights(const PowerTable& powers, double h, std::size_t capacity) {
   // The unscaled differences once: node 0's correction is the negated shifted lag.
   const std::vector<double> differences = RectangleLags(powers, 1.0, capacity + 1);
   const double scale = RectangleScale(powers.exponent(), h);
@@ -50,7 +50,7 @@ ToeplitzWeights RightRectangleWeights(const IntegerPowers& powers, double h, std
   return w;
 }
 
-ToeplitzWeights TrapezoidWeights(const IntegerPowers& powers, double h, std::size_t capacity) {
+ToeplitzWeights TrapezoidWeights(const PowerTable& powers, double h, std::size_t capacity) {
   const double alpha = powers.exponent();
   std::vector<double> lag(capacity + 1, 0.0), node_zero(capacity + 1, 0.0);
   const double scale = std::pow(h, alpha) / std::tgamma(alpha + 2.0);

@@ -37,7 +37,7 @@ double TrapezoidFirstNodeCorrection(double alpha, std::size_t n);
 
 // One rule's weights on a uniform mesh as the Toeplitz history and its node-0 correction
 // use them, built from one table of k^alpha shared by the rules of an order
-// (IntegerPowers): every entry has the bits of the functions above, for about a third
+// (PowerTable): every entry has the bits of the functions above, for about a third
 // of their pow calls and none per step.
 struct ToeplitzWeights {
   // lag[k], k = 0..capacity: the convolution's kernel, h^alpha / Gamma included.
@@ -49,13 +49,13 @@ struct ToeplitzWeights {
 // powers.max_index() >= capacity for the left rectangle and the trapezoid, capacity + 1 for
 // the right rectangle.
 // Left rectangle: lag as RectangleLagWeights; node 0 is Toeplitz (node_zero empty).
-ToeplitzWeights LeftRectangleWeights(const IntegerPowers& powers, double h, std::size_t capacity);
+ToeplitzWeights LeftRectangleWeights(const PowerTable& powers, double h, std::size_t capacity);
 // Right rectangle: lag[k] = RectangleLagWeights' lag[k + 1] (node j < n weighs like the left
 // rule's node j - 1); node 0's true weight is 0: node_zero[n] = -PowerDifference(alpha, n + 1).
-ToeplitzWeights RightRectangleWeights(const IntegerPowers& powers, double h, std::size_t capacity);
+ToeplitzWeights RightRectangleWeights(const PowerTable& powers, double h, std::size_t capacity);
 // Trapezoid: lag as TrapezoidLagWeights, node_zero[n] = TrapezoidFirstNodeCorrection(alpha, n)
 // (n >= 1; node_zero[0] = 0).
-ToeplitzWeights TrapezoidWeights(const IntegerPowers& powers, double h, std::size_t capacity);
+ToeplitzWeights TrapezoidWeights(const PowerTable& powers, double h, std::size_t capacity);
 
 }  // namespace frode
 

@@ -9,7 +9,7 @@
 namespace frode {
 namespace {
 
-// The table path (IntegerPowers, ToeplitzWeights) promises the bits of the scalar
+// The table path (PowerTable, ToeplitzWeights) promises the bits of the scalar
 // functions, which evaluate pow themselves: compared with memcmp, not with a tolerance,
 // so a changed rounding (a contracted multiply-add, a reordered product) fails here.
 bool SameBits(double x, double y) { return std::memcmp(&x, &y, sizeof(double)) == 0; }
@@ -17,9 +17,9 @@ bool SameBits(double x, double y) { return std::memcmp(&x, &y, sizeof(double)) =
 constexpr double kOrders[] = {0.1, 0.5, 0.9, 1.3, 1.9};
 constexpr std::size_t kCapacity = 4097;  // past 2^12, and every k < 8 of the closed forms
 
-TEST(IntegerPowers, AreStdPowAtEveryIndex) {
+TEST(PowerTable, AreStdPowAtEveryIndex) {
   for (double a : kOrders) {
-    const IntegerPowers powers(a, kCapacity);
+    const PowerTable powers(a, kCapacity);
     ASSERT_EQ(powers.max_index(), kCapacity);
     EXPECT_EQ(powers.exponent(), a);
     for (std::size_t k = 0; k <= kCapacity; ++k)
@@ -27,9 +27,9 @@ TEST(IntegerPowers, AreStdPowAtEveryIndex) {
   }
 }
 
-TEST(IntegerPowers, DifferencesAndGapsHaveTheScalarBits) {
+TEST(PowerTable, DifferencesAndGapsHaveTheScalarBits) {
   for (double a : kOrders) {
-    const IntegerPowers powers(a, kCapacity);
+    const PowerTable powers(a, kCapacity);
     for (std::size_t k = 1; k <= kCapacity; ++k) {
       const double x = static_cast<double>(k);
       ASSERT_TRUE(SameBits(PowerDifference(powers, k), PowerDifference(a, x))) << a << " " << k;
@@ -45,7 +45,7 @@ TEST(IntegerPowers, DifferencesAndGapsHaveTheScalarBits) {
 TEST(ToeplitzWeights, EveryWeightAndCorrectionHasTheScalarBits) {
   for (double a : kOrders) {
     for (double h : {1.0 / 4096, 0.3}) {
-      const IntegerPowers powers(a, kCapacity + 1);
+      const PowerTable powers(a, kCapacity + 1);
       const double rect_scale = std::pow(h, a) / std::tgamma(a + 1.0);
       const double trap_scale = std::pow(h, a) / std::tgamma(a + 2.0);
       const ToeplitzWeights left = LeftRectangleWeights(powers, h, kCapacity);
