@@ -65,7 +65,8 @@ struct SeriesPair {
 };
 SeriesPair RemainderSeriesPair(const double* binomials, double y) {
   StoppingSum all, even;
-  for (RemainderTerms t(binomials, y); t.index() < kSeriesTerms && !(all.done && even.done); t.Next()) {
+  for (RemainderTerms t(binomials, y); t.index() < kSeriesTerms && !(all.done && even.done);
+       t.Next()) {
     all.Add(t.term());
     if (t.index() % 2 == 0) even.Add(t.term());
   }
@@ -136,12 +137,17 @@ double PowerDifference(const PowerTable& powers, std::size_t k) {
 }
 
 SecondDifferenceAndGap PowerSecondDifferenceAndGap(const PowerTable& powers, std::size_t k) {
+  return PowerSecondDifferenceAndGap(powers, k, powers[k]);
+}
+
+SecondDifferenceAndGap PowerSecondDifferenceAndGap(const PowerTable& powers, std::size_t k,
+                                                   double k_power) {
   const double a = powers.exponent(), x = static_cast<double>(k);
   // The closed forms below the series index (seven k): nothing there to share.
   if (x < kSeriesIndex) return {PowerSecondDifference(a, x), PowerTangentGap(a, x, 1)};
   const SeriesPair series = RemainderSeriesPair(powers.binomials(), 1.0 / x);
-  return {SecondDifferenceFromSeries(x, powers[k], series.even_terms),
-          GapFromSeries(x, powers[k], series.all_terms)};
+  return {SecondDifferenceFromSeries(x, k_power, series.even_terms),
+          GapFromSeries(x, k_power, series.all_terms)};
 }
 
 }  // namespace frode

@@ -3,6 +3,7 @@
 
 #include <array>
 #include <cstddef>
+#include <utility>
 #include <vector>
 
 namespace frode {
@@ -79,6 +80,10 @@ class PowerTable {
   double operator[](std::size_t k) const { return powers_[k]; }
   // C(1+a, i) for i = 2..kSeriesTerms, by the recurrence the scalar series uses.
   const double* binomials() const { return binomials_.data(); }
+  // The powers' storage, for a builder that overwrites each k^a with a result once it has
+  // used it (the trapezoid's node-0 table): a fresh array costs the first solve its page
+  // faults (docs/performance.md). exponent() and binomials() stay valid, operator[] does not.
+  std::vector<double> ReleasePowers() && { return std::move(powers_); }
 
  private:
   double a_;
@@ -98,6 +103,9 @@ struct SecondDifferenceAndGap {
   double gap_plus;
 };
 SecondDifferenceAndGap PowerSecondDifferenceAndGap(const PowerTable& powers, std::size_t k);
+// The same with k^a = powers[k] passed in (taken from released storage).
+SecondDifferenceAndGap PowerSecondDifferenceAndGap(const PowerTable& powers, std::size_t k,
+                                                   double k_power);
 
 }  // namespace frode
 

@@ -1,6 +1,7 @@
 #include "frode/solvers/schemes/product_integration_history.h"
 
 #include <cmath>
+#include <utility>
 
 #include "frode/solvers/schemes/product_integration_weights.h"
 
@@ -35,7 +36,7 @@ bool ProductIntegrationHistory::Initialize(const Eigen::VectorXd& orders, const 
         std::vector<HistoryKernel> kernels(rules.size());
         // k^alpha once for every rule of this order (k <= capacity + 1: the right rectangle's
         // shifted lags).
-        const PowerTable powers(alpha, mesh.is_uniform() ? capacity + 1 : 0);
+        PowerTable powers(alpha, mesh.is_uniform() ? capacity + 1 : 0);
         for (std::size_t r = 0; r < rules.size(); ++r) {
           std::vector<double>& lag = kernels[r].lag;
           // Every rule is (1/Gamma(a)) integral (t_n - s)^{a-1} phi_j(s) ds (DFF 2002): the
@@ -51,7 +52,8 @@ bool ProductIntegrationHistory::Initialize(const Eigen::VectorXd& orders, const 
             kernels[r].weight = [w](std::size_t n, std::size_t j) { return w.Weight(n, j); };
             continue;
           }
-          ToeplitzWeights weights = UniformWeights(rules[r], powers, capacity);
+          const bool last_use = r + 1 == rules.size();
+          ToeplitzWeights weights = UniformWeights(rules[r], powers, last_use, capacity);
           lag = std::move(weights.lag);
           // GroupedHistory builds the groups in groups() order, so the tables line up with them.
           node_zero_[r].push_back(std::move(weights.node_zero));
@@ -84,12 +86,15 @@ void ProductIntegrationHistory::Append(const Eigen::VectorXd& g) {
   history_.Append(g);
 }
 
-ToeplitzWeights ProductIntegrationHistory::UniformWeights(Rule rule, const PowerTable& powers,
+ToeplitzWeights ProductIntegrationHistory::UniformWeights(Rule rule, PowerTable& powers,
+                                                          bool last_use,
                                                           std::size_t capacity) const {
   switch (rule) {
     case Rule::kLeftRectangle: return LeftRectangleWeights(powers, h_, capacity);
     case Rule::kRightRectangle: return RightRectangleWeights(powers, h_, capacity);
-    case Rule::kTrapezoid: return TrapezoidWeights(powers, h_, capacity);
+    case Rule::kTrapezoid:
+      return last_use ? TrapezoidWeights(std::move(powers), h_, capacity)
+                      : TrapezoidWeights(powers, h_, capacity);
   }
   return {};
 }

@@ -52,7 +52,8 @@ class ProductIntegrationHistory {
 
  private:
   // One rule's lags and node-0 corrections on the uniform mesh.
-  ToeplitzWeights UniformWeights(Rule rule, const PowerTable& powers,
+  // last_use: the trapezoid may take the table's storage (TrapezoidWeights).
+  ToeplitzWeights UniformWeights(Rule rule, PowerTable& powers, bool last_use,
                                  std::size_t capacity) const;
 
   static KernelForm::Basis BasisOf(Rule rule);

@@ -50,14 +50,18 @@ ToeplitzWeights RightRectangleWeights(const PowerTable& powers, double h, std::s
   return w;
 }
 
-ToeplitzWeights TrapezoidWeights(const PowerTable& powers, double h, std::size_t capacity) {
+ToeplitzWeights TrapezoidWeights(PowerTable powers, double h, std::size_t capacity) {
   const double alpha = powers.exponent();
-  std::vector<double> lag(capacity + 1, 0.0), node_zero(capacity + 1, 0.0);
+  std::vector<double> lag(capacity + 1, 0.0);
+  // k^a at index k until step k below replaces it by node 0's correction.
+  std::vector<double> node_zero = std::move(powers).ReleasePowers();
+  node_zero.resize(capacity + 1);
   const double scale = std::pow(h, alpha) / std::tgamma(alpha + 2.0);
   lag[0] = scale;
+  node_zero[0] = 0.0;
   for (std::size_t k = 1; k <= capacity; ++k) {
     // The convolution gave node 0 the interior weight; DFF eq. (3.7) has its own.
-    const SecondDifferenceAndGap weights = PowerSecondDifferenceAndGap(powers, k);
+    const SecondDifferenceAndGap weights = PowerSecondDifferenceAndGap(powers, k, node_zero[k]);
     lag[k] = scale * weights.second_difference;
     node_zero[k] = -weights.gap_plus;
   }

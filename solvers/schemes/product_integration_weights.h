@@ -54,8 +54,9 @@ ToeplitzWeights LeftRectangleWeights(const PowerTable& powers, double h, std::si
 // rule's node j - 1); node 0's true weight is 0: node_zero[n] = -PowerDifference(alpha, n + 1).
 ToeplitzWeights RightRectangleWeights(const PowerTable& powers, double h, std::size_t capacity);
 // Trapezoid: lag as TrapezoidLagWeights, node_zero[n] = TrapezoidFirstNodeCorrection(alpha, n)
-// (n >= 1; node_zero[0] = 0).
-ToeplitzWeights TrapezoidWeights(const PowerTable& powers, double h, std::size_t capacity);
+// (n >= 1; node_zero[0] = 0). node_zero is built in the table's storage (each k^a is
+// overwritten once used): pass the table's last use with std::move, not a copy.
+ToeplitzWeights TrapezoidWeights(PowerTable powers, double h, std::size_t capacity);
 
 }  // namespace frode
 

@@ -1,5 +1,6 @@
 #include <cmath>
 #include <cstring>
+#include <utility>
 
 #include <gtest/gtest.h>
 
@@ -45,12 +46,13 @@ TEST(PowerTable, DifferencesAndGapsHaveTheScalarBits) {
 TEST(ToeplitzWeights, EveryWeightAndCorrectionHasTheScalarBits) {
   for (double a : kOrders) {
     for (double h : {1.0 / 4096, 0.3}) {
-      const PowerTable powers(a, kCapacity + 1);
+      PowerTable powers(a, kCapacity + 1);
       const double rect_scale = std::pow(h, a) / std::tgamma(a + 1.0);
       const double trap_scale = std::pow(h, a) / std::tgamma(a + 2.0);
       const ToeplitzWeights left = LeftRectangleWeights(powers, h, kCapacity);
       const ToeplitzWeights right = RightRectangleWeights(powers, h, kCapacity);
-      const ToeplitzWeights trap = TrapezoidWeights(powers, h, kCapacity);
+      // Last use, as in the history: the node-0 table is built in the powers' storage.
+      const ToeplitzWeights trap = TrapezoidWeights(std::move(powers), h, kCapacity);
       ASSERT_EQ(left.lag.size(), kCapacity + 1);
       ASSERT_EQ(right.lag.size(), kCapacity + 1);
       ASSERT_EQ(trap.lag.size(), kCapacity + 1);
@@ -62,8 +64,10 @@ TEST(ToeplitzWeights, EveryWeightAndCorrectionHasTheScalarBits) {
       for (std::size_t k = 1; k <= kCapacity; ++k) {
         const double x = static_cast<double>(k);
         ASSERT_TRUE(SameBits(left.lag[k], rect_scale * PowerDifference(a, x))) << a << " " << k;
-        ASSERT_TRUE(SameBits(trap.lag[k], trap_scale * PowerSecondDifference(a, x))) << a << " " << k;
-        ASSERT_TRUE(SameBits(trap.node_zero[k], TrapezoidFirstNodeCorrection(a, k))) << a << " " << k;
+        const double second = trap_scale * PowerSecondDifference(a, x);
+        ASSERT_TRUE(SameBits(trap.lag[k], second)) << a << " " << k;
+        const double correction = TrapezoidFirstNodeCorrection(a, k);
+        ASSERT_TRUE(SameBits(trap.node_zero[k], correction)) << a << " " << k;
       }
       for (std::size_t n = 0; n <= kCapacity; ++n) {
         const double next = static_cast<double>(n) + 1.0;
