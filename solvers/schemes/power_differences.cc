@@ -81,7 +81,7 @@ long double RemainderClosedForm(long double a, long double y) {
 }
 
 // The series forms, given k^p or k^a: each is written once here, whether the power comes
-// from pow or from an PowerTable table.
+// from pow or from a PowerTable.
 // k^p - (k-1)^p for k > 1: k^p (1 - (1 - 1/k)^p) with no cancellation.
 double DifferenceAbove1(double p, double k, double k_power) {
   return -k_power * std::expm1(p * std::log1p(-1.0 / k));
