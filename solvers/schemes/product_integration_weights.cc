@@ -1,6 +1,8 @@
 #include "frode/solvers/schemes/product_integration_weights.h"
 
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
 namespace frode {
 
@@ -22,8 +24,17 @@ double TrapezoidFirstNodeCorrection(double alpha, std::size_t n) {
 
 namespace {
 
+// A table too short would read past its end (or, released, give 0 for k^a): say so.
+void RequireTableTo(const PowerTable& powers, std::size_t last) {
+  if (powers.max_index() < last)
+    throw std::invalid_argument("PowerTable holds k^a up to k = " +
+                                std::to_string(powers.max_index()) + ", the weights need " +
+                                std::to_string(last));
+}
+
 // scale (k^a - (k-1)^a) for k = 1..last, lag[0] = 0: the rectangle lags.
 std::vector<double> RectangleLags(const PowerTable& powers, double scale, std::size_t last) {
+  RequireTableTo(powers, last);
   std::vector<double> lag(last + 1, 0.0);
   for (std::size_t k = 1; k <= last; ++k) lag[k] = scale * PowerDifference(powers, k);
   return lag;
@@ -51,6 +62,7 @@ ToeplitzWeights RightRectangleWeights(const PowerTable& powers, double h, std::s
 }
 
 ToeplitzWeights TrapezoidWeights(PowerTable powers, double h, std::size_t capacity) {
+  RequireTableTo(powers, capacity);
   const double alpha = powers.exponent();
   std::vector<double> lag(capacity + 1, 0.0);
   // k^a at index k until step k below replaces it by node 0's correction.

@@ -47,7 +47,7 @@ struct ToeplitzWeights {
   std::vector<double> node_zero;
 };
 // powers.max_index() >= capacity for the left rectangle and the trapezoid, capacity + 1 for
-// the right rectangle.
+// the right rectangle (std::invalid_argument otherwise).
 // Left rectangle: lag as RectangleLagWeights; node 0 is Toeplitz (node_zero empty).
 ToeplitzWeights LeftRectangleWeights(const PowerTable& powers, double h, std::size_t capacity);
 // Right rectangle: lag[k] = RectangleLagWeights' lag[k + 1] (node j < n weighs like the left

@@ -1,5 +1,6 @@
 #include <cmath>
 #include <cstring>
+#include <stdexcept>
 #include <utility>
 
 #include <gtest/gtest.h>
@@ -76,6 +77,14 @@ TEST(ToeplitzWeights, EveryWeightAndCorrectionHasTheScalarBits) {
       }
     }
   }
+}
+
+TEST(ToeplitzWeights, ATableTooShortIsAnErrorNotAReadPastItsEnd) {
+  const PowerTable powers(0.5, 100);
+  EXPECT_THROW(LeftRectangleWeights(powers, 0.01, 101), std::invalid_argument);
+  EXPECT_THROW(RightRectangleWeights(powers, 0.01, 100), std::invalid_argument);  // needs 101
+  EXPECT_THROW(TrapezoidWeights(powers, 0.01, 101), std::invalid_argument);
+  EXPECT_EQ(RightRectangleWeights(powers, 0.01, 99).lag.size(), 100u);
 }
 
 }  // namespace
