@@ -174,9 +174,13 @@ int RunSolve(const SolveArgs& a) {
   // The grid error's exact values, on a second thread while the solve runs (grid_error.h).
   std::optional<GridError> grid_error;
   if (!a.no_error_max && catalog->exact) {
-    const GridErrorThread thread = a.file.loaded || a.error_max_thread == "off" ? GridErrorThread::kOff
-                                   : a.error_max_thread == "on"                  ? GridErrorThread::kOn
-                                                                                 : GridErrorThread::kAuto;
+    // A fold forced below its threshold (the tests' --error-max-fold-from) must not lose its
+    // grid to the worker thread, which a free core would otherwise start (and then y is kept).
+    const bool forced_fold = !a.out_given && a.fold_from < GridError::kMaxPrecomputedValues;
+    const bool off = a.file.loaded || a.error_max_thread == "off" || forced_fold;
+    const GridErrorThread thread = off                           ? GridErrorThread::kOff
+                                   : a.error_max_thread == "on" ? GridErrorThread::kOn
+                                                                : GridErrorThread::kAuto;
     grid_error.emplace(*catalog, catalog->problem, options, thread);
   }
   // Without --out nothing reads the trajectory (--json and the text print its last point):
