@@ -215,9 +215,9 @@ class BackgroundPlanner {
 // thread that does not exist (its exit would wait on it forever): a Python
 // multiprocessing pool forked next to a solve, say. The handlers (pthread_atfork) take
 // every lock of this layer before the fork, in the order the code nests them (the
-// background planner's, the cache's lookup lock, the planner lock), so no plan is half made
-// and FFTW's planner state is whole; the parent then releases them, and the child also
-// forgets what only the vanished threads were doing. A history object whose own planner
+// background planner's, the cache's lookup lock once no plan is under way, the planner
+// lock), so every plan made is in the cache and FFTW's planner state is whole; the parent
+// then releases them, and the child also drops the background thread it does not have. A history object whose own planner
 // thread was running (fft.h) belongs to a solve in a thread the child does not have; a
 // fork from inside a solve's callbacks is not supported.
 class ForkGuard {
@@ -237,7 +237,14 @@ class ForkGuard {
     locked_background = live_background.load();
     if (locked_background) locked_background->mutex_.lock();
     locked_cache = live_cache.load();
-    if (locked_cache) locked_cache->lookup_mutex_.lock();
+    if (locked_cache) {
+      // Until every plan under way is in the cache: made on a thread the child will not
+      // have, it would live only on that thread's stack there (never freed, and FFTW's
+      // memory with it). No new one starts while the lookup lock is held.
+      std::unique_lock<std::mutex> lookup(locked_cache->lookup_mutex_);
+      locked_cache->planned_.wait(lookup, [] { return locked_cache->in_flight_.empty(); });
+      lookup.release();
+    }
     planner_mutex.lock();
   }
   static void Parent() {
@@ -248,8 +255,8 @@ class ForkGuard {
   static void Child() {
     planner_mutex.unlock();
     if (PlanCache* c = locked_cache) {
-      c->in_flight_.clear();  // their planners are not in the child
-      // Waiters of the parent's other threads may be counted in it: a fresh one.
+      // Nothing was in flight (Prepare), so no thread waited on it; a fresh one all the same,
+      // as the parent's threads' bookkeeping in it is not the child's.
       new (&c->planned_) std::condition_variable();
       c->lookup_mutex_.unlock();
     }

@@ -21,11 +21,14 @@
 namespace frode::fft {
 namespace {
 
-// Lengths no other test plans (105 = 3 5 7 times powers of two), long enough together that
-// a fork right after the planning starts meets it under way.
-std::vector<std::size_t> UnusualLengths() {
+// Lengths no other test plans (odd * powers of two; each test its own odd factor, so that
+// in one process the second test's planner still has work), long enough together that a
+// fork right after the planning starts meets it under way. A planner thread that has
+// nothing to do exits at once, and a fork during its exit's free() can deadlock the
+// child inside the sanitizers' allocator (clang 14's ASan does not lock it for fork).
+std::vector<std::size_t> UnusualLengths(std::size_t odd) {
   std::vector<std::size_t> lengths;
-  for (int k = 6; k <= 13; ++k) lengths.push_back(std::size_t{105} << k);
+  for (int k = 6; k <= 13; ++k) lengths.push_back(odd << k);
   return lengths;
 }
 
@@ -62,7 +65,7 @@ void ExpectChildPlansAndExits(pid_t child) {
 }
 
 TEST(FftFork, AChildForkedWhileAThreadPlansPlansAndExits) {
-  const std::vector<std::size_t> lengths = UnusualLengths();
+  const std::vector<std::size_t> lengths = UnusualLengths(105);  // 3 5 7
   std::atomic<bool> started{false};
   std::thread planner([&] {
     started = true;
@@ -78,7 +81,7 @@ TEST(FftFork, AChildForkedWhileAThreadPlansPlansAndExits) {
 }
 
 TEST(FftFork, AChildForkedDuringBackgroundPlanningPlansAndExits) {
-  const std::vector<std::size_t> lengths = UnusualLengths();
+  const std::vector<std::size_t> lengths = UnusualLengths(165);  // 3 5 11
   PlanInBackground(lengths, Placement::kInPlace);
   // Forked once the thread is under way, with the larger lengths still to come.
   while (!HasCachedRealFftPlan(lengths.front(), Placement::kInPlace)) std::this_thread::yield();
