@@ -253,8 +253,4 @@ bool StoreOnlyReportedPoints(const Problem& problem, GridError* grid_error, Solv
   return true;
 }
 
-std::size_t PointsKept(std::size_t steps, std::size_t every) {
-  return steps / every + 1 + (steps % every != 0);
-}
-
 }  // namespace frode::cli

@@ -120,11 +120,6 @@ class GridError {
 bool StoreOnlyReportedPoints(const Problem& problem, GridError* grid_error, SolverOptions* options,
                              std::size_t fold_from = GridError::kMaxPrecomputedValues);
 
-// The points a solve with output_every = `every` keeps after computing steps 0..`steps`:
-// every every-th and the last (what `frode solve` says it kept when the library kept
-// fewer).
-std::size_t PointsKept(std::size_t steps, std::size_t every);
-
 }  // namespace frode::cli
 
 #endif  // FRODE_CLI_GRID_ERROR_H_

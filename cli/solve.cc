@@ -311,7 +311,7 @@ int RunSolve(const SolveArgs& a) {
         a.file.loaded ? NameStatesInMessage(*a.file.loaded, solution.message) : solution.message;
     // The points the user's --output-every keeps, whether or not the solve stored them.
     const std::size_t kept =
-        stores_last_only ? PointsKept(solution.stats.steps, a.output_every) : solution.t.size();
+        stores_last_only ? KeptPoints(solution.stats.steps, a.output_every) : solution.t.size();
     Fail(cmd, message + " (" + std::to_string(kept) + " points kept" +
                   (csv_written ? " in " + a.out_csv : "") + ")", kExitFailure);
     return kExitFailure;

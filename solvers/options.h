@@ -37,6 +37,13 @@ inline constexpr double kDefaultMaxWork = 1e13;
 // cost: d f calls and 8 d^2 bytes per Jacobian.
 inline constexpr int kFiniteDifferenceJacobianWarningDimension = 200;
 
+// The points a fixed-mesh solve with output_every = `every` keeps of steps 0..`steps`:
+// every every-th and the last (the storage Solve allocates, and what a failed solve that
+// reached `steps` kept).
+inline std::size_t KeptPoints(std::size_t steps, std::size_t every) {
+  return steps / every + 1 + (steps % every != 0);
+}
+
 struct SolverOptions {
   // The discretisation (see docs/schemes.md) and how its history sums are computed:
   // kAuto chooses by the number of steps and the memory limit (history_type.h);

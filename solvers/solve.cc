@@ -146,8 +146,7 @@ class StepStore {
   void Allocate(const Problem& problem, std::size_t num_steps, double t0) {
     const int d = problem.dimension();
     num_steps_ = num_steps;
-    const std::size_t points =
-        every_ == 1 ? num_steps + 1 : num_steps / every_ + 1 + (num_steps % every_ != 0);
+    const std::size_t points = KeptPoints(num_steps, every_);
     solution_.y.resize(d, static_cast<Eigen::Index>(points));
     AdviseHugePages(solution_.y.data(), sizeof(double) * static_cast<std::size_t>(solution_.y.size()));
     solution_.t.reserve(points + 1);
