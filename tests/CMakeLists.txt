@@ -57,6 +57,8 @@ file(GLOB_RECURSE FRODE_CLI_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/
 if(NOT FRODE_WITH_TUNING)
   list(REMOVE_ITEM FRODE_CLI_TESTS ${CMAKE_CURRENT_SOURCE_DIR}/cli/tune_cli_test.cc)
 endif()
+# The executable's heap setup is tested in-process (tests/cli/process_heap_test.cc).
+list(APPEND FRODE_CLI_TESTS ${PROJECT_SOURCE_DIR}/cli/process_heap.cc)
 frode_add_test(NAME frode_cli_tests SOURCES ${FRODE_CLI_TESTS} LIBS nlohmann_json::nlohmann_json)
 if(TARGET frode_cli_tests)
   add_dependencies(frode_cli_tests frode)
