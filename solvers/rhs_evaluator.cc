@@ -55,7 +55,10 @@ void RhsEvaluator::Guard(const char* callback, double t, Call&& call) {
 
 bool RhsEvaluator::Evaluate(double t, const Eigen::VectorXd& y, Eigen::VectorXd& f) {
   f.resize(problem_.dimension());
-  Guard("f", t, [&] { problem_.rhs(t, y, f); });
+  {
+    SampledTimer timer(&stats_->seconds_rhs, f_sampler_);
+    GuardCallback("f", t, [&] { problem_.rhs(t, y, f); });
+  }
   ++stats_->rhs_evaluations;
   if (f.size() != problem_.dimension())
     throw CallbackError("f", t, "it resized f to " + std::to_string(f.size()) +

@@ -8,6 +8,7 @@
 
 #include "frode/solvers/problem.h"
 #include "frode/solvers/solution.h"
+#include "frode/solvers/timer.h"
 
 namespace frode {
 
@@ -70,7 +71,7 @@ class RhsEvaluator {
  private:
   enum class SparseKind { kNone, kAnalytic, kColouredDifferences };
 
-  // GuardCallback, timed into SolverStats::seconds_rhs.
+  // GuardCallback, timed into SolverStats::seconds_rhs (f's calls sampled: f_sampler_).
   template <typename Call>
   void Guard(const char* callback, double t, Call&& call);
   // Throws a CallbackError when jac's pattern differs from the first one seen.
@@ -81,6 +82,7 @@ class RhsEvaluator {
   const Problem& problem_;
   SolverStats* stats_;
   SparseKind sparse_kind_;
+  CallSampler f_sampler_;  // f is called every step; the rarer Jacobians are always timed
 
   // The first sparse pattern the callback produced (column pointers, row indices).
   bool have_pattern_ = false;

@@ -20,8 +20,13 @@ struct SolverStats {
   std::size_t accepted_steps = 0;        // adaptive solves: steps that passed the error test
   std::size_t rejected_steps = 0;        // adaptive solves: steps retried with a smaller h
   double seconds_total = 0.0;            // wall time of Solve()
-  double seconds_history = 0.0;          // inside HistoryConvolution::Sum / Append
-  double seconds_rhs = 0.0;              // inside f(t, y) and its Jacobians
+  // Wall time inside the history's Sum and Append, and inside f(t, y) and its Jacobians.
+  // Append and the Jacobians are timed at every call; Sum and f, called every step and
+  // often cheaper than two clock reads, are timed at their first 1024 calls and then at a
+  // random eighth of them, counted 8 times (an unbiased estimate, ~1 % for 10^5 calls;
+  // CallSampler in timer.h).
+  double seconds_history = 0.0;
+  double seconds_rhs = 0.0;
 };
 
 // What Solve() returns. On failure the grid and values hold every step completed before

@@ -62,6 +62,57 @@ class ScopedTimer {
   std::uint64_t start_;
 };
 
+// Which calls of one kind are timed, for the cheap calls made at every step (f, the
+// history's Sum): the two clock reads of a timed call cost ~20 ns, ~15 % of a cold ABM +
+// fft solve at 2^16 with 4 such calls a step. The first kAlwaysTimed calls are all timed;
+// after them each call is timed with probability 1/kSampleEvery and its time counted
+// kSampleEvery times (Horvitz-Thompson: the sum is an unbiased estimate of the total). The
+// choice comes from a xorshift stream, not a stride, so that a cost with a period (the fft
+// history's near-diagonal sums, period r) cannot alias with it; its fixed seed makes the
+// same calls timed in every run. For 10^5 calls of equal cost the estimate's relative
+// standard deviation is sqrt((kSampleEvery - 1) / calls), ~0.8 %.
+class CallSampler {
+ public:
+  static constexpr std::uint64_t kAlwaysTimed = 1024;
+  static constexpr std::uint64_t kSampleEvery = 8;  // a power of two
+
+  // The weight of the next call's time: 0 (not timed), 1 or kSampleEvery.
+  double NextWeight() {
+    if (calls_ < kAlwaysTimed) {
+      ++calls_;
+      return 1.0;
+    }
+    state_ ^= state_ << 13;
+    state_ ^= state_ >> 7;
+    state_ ^= state_ << 17;
+    return (state_ >> 32) % kSampleEvery == 0 ? static_cast<double>(kSampleEvery) : 0.0;
+  }
+
+ private:
+  std::uint64_t calls_ = 0;
+  std::uint64_t state_ = 0x9e3779b97f4a7c15u;
+};
+
+// Adds the wall time of its scope, weighted as the sampler says, to *accumulator.
+class SampledTimer {
+ public:
+  SampledTimer(double* accumulator, CallSampler& sampler)
+      : accumulator_(accumulator), weight_(sampler.NextWeight()),
+        start_(weight_ > 0.0 ? CallClock::Now() : 0) {}
+  ~SampledTimer() {
+    if (weight_ == 0.0) return;
+    const std::uint64_t ticks = CallClock::Now() - start_;
+    *accumulator_ += weight_ * static_cast<double>(ticks) * CallClock::SecondsPerTick();
+  }
+  SampledTimer(const SampledTimer&) = delete;
+  SampledTimer& operator=(const SampledTimer&) = delete;
+
+ private:
+  double* accumulator_;
+  double weight_;
+  std::uint64_t start_;
+};
+
 }  // namespace frode
 
 #endif  // FRODE_SOLVERS_TIMER_H_

@@ -79,7 +79,7 @@ void GroupedHistory::Append(const Eigen::VectorXd& g) {
 }
 
 void GroupedHistory::Sum(int kernel, Eigen::VectorXd& out) {
-  ScopedTimer timer(&stats_->seconds_history);
+  SampledTimer timer(&stats_->seconds_history, sum_sampler_);
   if (single_group_) {
     out.resize(histories_[0]->dimension());
     histories_[0]->Sum(kernel, out);

@@ -11,6 +11,7 @@
 #include "frode/solvers/history/history_convolution.h"
 #include "frode/solvers/mesh.h"
 #include "frode/solvers/solution.h"
+#include "frode/solvers/timer.h"
 
 namespace frode {
 
@@ -59,6 +60,7 @@ class GroupedHistory {
   Eigen::VectorXd gather_, partial_;
   std::size_t size_ = 0;
   SolverStats* stats_ = nullptr;
+  CallSampler sum_sampler_;  // Sum is timed by sampling; Append (the squares) always
 };
 
 }  // namespace frode
