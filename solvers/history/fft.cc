@@ -11,6 +11,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <exception>
+#include <limits>
 #include <mutex>
 #include <new>
 #include <sstream>
@@ -89,6 +90,8 @@ struct Layout {
   std::size_t ring = 1;             // columns of the future-contribution ring
   bool split_top = false;           // the top block's square is summed in halves (below)
   std::size_t stored = 1;           // columns of the input ring: g_j lives in j % stored
+  bool shared = false;              // one kernel: its future lives in the input ring (below)
+  std::size_t side = 0;             // shared and split: columns of outputs [L_top, C + 1)
   int threads = 1;                  // work-array pairs, one per thread
 };
 
@@ -125,8 +128,25 @@ std::size_t StoredColumns(const Layout& layout, std::size_t capacity) {
   return std::min(capacity + 1, longest);
 }
 
+// One ring for the inputs and the future contributions (one kernel). g_j lives from its
+// Append to its last read, the contributions to output n from the first square that feeds
+// n to the Sum at n; with both in one array of G = stored columns (g_j in column j % G,
+// output n in column n % G) no column is ever needed by both at once: a walk over the
+// block schedule (bench/fft_ring_liveness.py; every capacity up to 300 and 2^k - 1 .. 2^k
+// + 1 to 4097, base blocks 1 .. 32) finds no pair whose lives overlap, only pairs where the
+// input's last read is the square that first writes the output. That square reads its
+// inputs (per component chunk) before it writes, and assigns the outputs it writes first
+// (FreshOutputs). The split top square's P <= 2 outputs [L_top, C + 1) are the exception
+// (they are pending while the whole ring turns over): they have columns of their own.
+// With K >= 2 kernels the others' futures would still need rings of their own; only K = 1
+// (the product-integration, L1 and flmm schemes) shares, which halves its memory. A scalar
+// history does not: the owner index per column (OwnerBytes) costs what its ring saves.
+bool SharesTheInputRing(int dimension, int num_kernels) {
+  return num_kernels == 1 && dimension >= 2;
+}
+
 Layout MakeLayout(int dimension, std::size_t capacity, int num_kernels, std::size_t base_block,
-                  int threads) {
+                  int threads, bool share_input_ring = true) {
   Layout layout;
   layout.base_block = base_block;
   layout.threads = threads > 0 ? threads : AutomaticThreads(dimension);
@@ -149,6 +169,8 @@ Layout MakeLayout(int dimension, std::size_t capacity, int num_kernels, std::siz
   layout.ring = (capacity + 1) / 2 + 1;
   layout.split_top = SplitsTopSquare(layout, capacity);
   layout.stored = StoredColumns(layout, capacity);
+  layout.shared = share_input_ring && SharesTheInputRing(dimension, num_kernels);
+  if (layout.shared && layout.split_top) layout.side = capacity + 1 - layout.blocks.back();
   if (layout.max_fft_block > 0)
     layout.slot = RoundUp(2 * layout.max_fft_block + 2, kSlotAlignDoubles);
   const std::size_t affordable = layout.slot > 0 ? kWorkBudgetDoubles / (2 * layout.slot) : 0;
@@ -162,8 +184,9 @@ std::size_t LayoutBytes(const Layout& layout, int dimension, std::size_t capacit
                         int num_kernels) {
   const std::size_t d = static_cast<std::size_t>(dimension);
   const std::size_t k = static_cast<std::size_t>(num_kernels);
+  const std::size_t futures = layout.shared ? d * layout.side : k * d * layout.ring;
   const std::size_t doubles = d * layout.stored           // input ring
-                              + k * d * layout.ring       // future contributions
+                              + futures                   // future contributions
                               + k * (capacity + 1)        // reversed lag weights
                               + k * layout.spectrum_doubles
                               + 2 * static_cast<std::size_t>(layout.threads) *
@@ -171,11 +194,18 @@ std::size_t LayoutBytes(const Layout& layout, int dimension, std::size_t capacit
   return sizeof(double) * doubles;
 }
 
+// Which output a column of the shared ring holds (OwnerBytes: one index per column).
+std::size_t OwnerBytes(const Layout& layout) {
+  return layout.shared ? sizeof(std::size_t) * layout.stored : 0;
+}
+
 // The arrays carved out of the arena (below): stored g, per kernel the ring and the reversed
 // lags, two work arrays per thread, per FFT block size one spectrum per kernel.
 std::size_t ArenaArrays(const Layout& layout, int num_kernels) {
   const std::size_t k = static_cast<std::size_t>(num_kernels);
-  return 1 + 2 * k + 2 * static_cast<std::size_t>(layout.threads) + layout.blocks.size() * k;
+  const std::size_t futures = layout.shared ? (layout.side > 0 ? 1 : 0) : k;
+  return 1 + futures + k + 2 * static_cast<std::size_t>(layout.threads) +
+         layout.blocks.size() * k;
 }
 
 // Zero-initialised, 64-byte aligned storage for the big arrays. Large ones come straight
@@ -303,7 +333,7 @@ class FftHistoryConvolution final : public HistoryConvolution {
         capacity_(setup.capacity),
         num_kernels_(static_cast<int>(setup.kernels.size())),
         layout_(MakeLayout(setup.dimension, setup.capacity, num_kernels_, options.base_block,
-                           options.threads)),
+                           options.threads, options.share_input_ring)),
         arena_(LayoutBytes(layout_, dimension_, capacity_, num_kernels_) / sizeof(double),
                ArenaArrays(layout_, num_kernels_)) {
     const std::size_t d = static_cast<std::size_t>(dimension_);
@@ -312,8 +342,12 @@ class FftHistoryConvolution final : public HistoryConvolution {
     stored_ = arena_.Take(d * layout_.stored);
     future_.resize(num_kernels_);
     reversed_lag_.resize(num_kernels_);
+    if (layout_.shared) {
+      if (layout_.side > 0) side_ = arena_.Take(d * layout_.side);
+      owner_.assign(layout_.stored, kNoOutput);
+    }
     for (int k = 0; k < num_kernels_; ++k) {
-      future_[k] = arena_.Take(d * layout_.ring);
+      if (!layout_.shared) future_[k] = arena_.Take(d * layout_.ring);
       // lag[n - j] = rev[capacity - n + j]: the weights of one output are a contiguous
       // segment, so the direct parts are matrix-vector products.
       reversed_lag_[k] = arena_.Take(columns);
@@ -369,10 +403,14 @@ class FftHistoryConvolution final : public HistoryConvolution {
     } else {
       Eigen::Map<Eigen::VectorXd>(column, dimension_) = g;
     }
-    // Output m - 1 has been summed for the last time: its ring column starts collecting
-    // for output m - 1 + ring.
-    const std::size_t retired = (size_ % layout_.ring) * d;
-    for (int k = 0; k < num_kernels_; ++k) std::fill_n(future_[k].data() + retired, d, 0.0);
+    if (layout_.shared) {
+      owner_[size_ % layout_.stored] = kNoOutput;  // the column holds g_n now
+    } else {
+      // Output n has been summed for the last time: its ring column starts collecting for
+      // output n + ring.
+      const std::size_t retired = (size_ % layout_.ring) * d;
+      for (int k = 0; k < num_kernels_; ++k) std::fill_n(future_[k].data() + retired, d, 0.0);
+    }
     const std::size_t m = ++size_;
     // The input block [m - L, m) of block size L = lowest set bit of m is complete when
     // m is an odd multiple of L; its square feeds outputs [m, m + L). Only one L per m.
@@ -383,8 +421,10 @@ class FftHistoryConvolution final : public HistoryConvolution {
       AddTopSquareHalf(top / 2);
       return;
     }
-    AddSquare(static_cast<std::size_t>(std::countr_zero(block / layout_.base_block)), m);
+    // The older half first: the square of [0, m) may write its outputs over those inputs
+    // in the shared ring. The two write different outputs, so the order changes no sum.
     if (layout_.split_top && 2 * m == top) AddTopSquareHalf(0);
+    AddSquare(static_cast<std::size_t>(std::countr_zero(block / layout_.base_block)), m);
   }
 
   void Sum(int kernel, Eigen::Ref<Eigen::VectorXd> out) override {
@@ -393,7 +433,7 @@ class FftHistoryConvolution final : public HistoryConvolution {
       throw std::logic_error("fft history: Sum beyond the capacity of " +
                              std::to_string(capacity_) + " lags");
     const std::size_t d = static_cast<std::size_t>(dimension_);
-    const double* future = future_[kernel].data() + (n % layout_.ring) * d;
+    const double* future = PendingColumn(kernel, n);  // nullptr: no square has fed n
     // Near-diagonal part: j from the start of n's base block to n - 1 (< r terms).
     // g[i] is g_{j0+i}: the run never wraps around the input ring (StoredColumns).
     const std::size_t j0 = n - n % layout_.base_block;
@@ -401,12 +441,16 @@ class FftHistoryConvolution final : public HistoryConvolution {
     const double* rev = reversed_lag_[kernel].data() + (capacity_ - n + j0);
     const double* g = stored_.data() + (j0 % layout_.stored) * d;
     if (d == 1) {
-      double sum = future[0];
+      double sum = future ? future[0] : 0.0;
       for (std::size_t i = 0; i < count; ++i) sum += rev[i] * g[i];
       out[0] = sum;
       return;
     }
-    out = ConstVectorMap(future, dimension_);
+    if (future) {
+      out = ConstVectorMap(future, dimension_);
+    } else {
+      out.setZero();
+    }
     if (count > 0) {
       const auto columns = static_cast<Eigen::Index>(count);
       out.noalias() += Eigen::Map<const Eigen::MatrixXd>(g, dimension_, columns) *
@@ -422,10 +466,11 @@ class FftHistoryConvolution final : public HistoryConvolution {
     std::size_t doubles = stored_.size();
     for (const Work& w : work_) doubles += w.x.size() + w.y.size();
     for (const ArraySpan& f : future_) doubles += f.size();
+    doubles += side_.size();
     for (const ArraySpan& r : reversed_lag_) doubles += r.size();
     for (const Level& level : levels_)
       for (const ArraySpan& spectrum : level.spectra) doubles += spectrum.size();
-    return sizeof(double) * doubles;
+    return sizeof(double) * doubles + sizeof(std::size_t) * owner_.size();
   }
 
   bool planned_ahead() const { return planned_ahead_; }
@@ -524,6 +569,46 @@ class FftHistoryConvolution final : public HistoryConvolution {
     levels_seen_prepared_ = levels_prepared_;
   }
 
+  static constexpr std::size_t kNoOutput = std::numeric_limits<std::size_t>::max();
+
+  // Shared ring (Layout::shared): the split top square's outputs have columns aside.
+  bool InSide(std::size_t n) const {
+    return layout_.side > 0 && n >= capacity_ + 1 - layout_.side;
+  }
+
+  // The column collecting output n's contributions for `kernel`.
+  double* FutureColumn(int kernel, std::size_t n) const {
+    const std::size_t d = static_cast<std::size_t>(dimension_);
+    if (!layout_.shared) return future_[kernel].data() + (n % layout_.ring) * d;
+    if (InSide(n)) return side_.data() + (n - (capacity_ + 1 - layout_.side)) * d;
+    return stored_.data() + (n % layout_.stored) * d;
+  }
+
+  // The same for a Sum, or nullptr when no square has fed output n (shared ring: its
+  // column may still hold an input).
+  const double* PendingColumn(int kernel, std::size_t n) const {
+    if (layout_.shared && !InSide(n) && owner_[n % layout_.stored] != n) return nullptr;
+    return FutureColumn(kernel, n);
+  }
+
+  // Before a square writes outputs [m, m + outputs): fresh_[t] says whether it is the
+  // first to write output m + t, whose column in the shared ring then still holds an input
+  // and is overwritten instead of added to (separate rings start each column at zero, and
+  // so does every column aside).
+  void ClaimOutputs(std::size_t m, std::size_t outputs) {
+    fresh_.assign(outputs, 0);
+    if (!layout_.shared) return;
+    for (std::size_t t = 0; t < outputs; ++t) {
+      const std::size_t n = m + t;
+      if (InSide(n)) continue;
+      std::size_t& owner = owner_[n % layout_.stored];
+      if (owner != n) {
+        fresh_[t] = 1;
+        owner = n;
+      }
+    }
+  }
+
   // Adds the square  inputs [m - L, m) x outputs [m, m + P)  to the future contributions,
   // P = min(L, capacity + 1 - m).
   void AddSquare(std::size_t l, std::size_t m) {
@@ -552,14 +637,34 @@ class FftHistoryConvolution final : public HistoryConvolution {
     const std::size_t d = static_cast<std::size_t>(dimension_);
     const Eigen::Map<const Eigen::MatrixXd> inputs(stored_.data() + (begin % layout_.stored) * d,
                                                    dimension_, static_cast<Eigen::Index>(block));
+    ClaimOutputs(m, outputs);
+    // lag[n - j], j = begin..m-1, is rev[capacity - n + j].
+    auto weights = [&](int k, std::size_t n) {
+      return ConstVectorMap(reversed_lag_[k].data() + (capacity_ - n + begin),
+                            static_cast<Eigen::Index>(block));
+    };
+    // In the shared ring an output's column may hold one of this square's own inputs
+    // (output n and g_j with n - j = stored): then every output is formed before any is
+    // written. The product into a zeroed vector is the same gemv as into a zeroed column.
+    if (layout_.shared && !InSide(m) && m + outputs - 1 - begin >= layout_.stored) {
+      Eigen::MatrixXd formed(dimension_, static_cast<Eigen::Index>(outputs));
+      for (std::size_t t = 0; t < outputs; ++t)
+        formed.col(static_cast<Eigen::Index>(t)).noalias() = inputs * weights(0, m + t);
+      for (std::size_t t = 0; t < outputs; ++t) {
+        Eigen::Map<Eigen::VectorXd> column(FutureColumn(0, m + t), dimension_);
+        if (fresh_[t]) {
+          column = formed.col(static_cast<Eigen::Index>(t));
+        } else {
+          column += formed.col(static_cast<Eigen::Index>(t));
+        }
+      }
+      return;
+    }
     for (int k = 0; k < num_kernels_; ++k) {
-      for (std::size_t n = m; n < m + outputs; ++n) {
-        // lag[n - j], j = begin..m-1, is rev[capacity - n + j].
-        const ConstVectorMap weights(reversed_lag_[k].data() + (capacity_ - n + begin),
-                                     static_cast<Eigen::Index>(block));
-        Eigen::Map<Eigen::VectorXd>(future_[k].data() + (n % layout_.ring) * d, dimension_)
-            .noalias() +=
-            inputs * weights;
+      for (std::size_t t = 0; t < outputs; ++t) {
+        Eigen::Map<Eigen::VectorXd> column(FutureColumn(k, m + t), dimension_);
+        if (fresh_[t]) column.setZero();
+        column.noalias() += inputs * weights(k, m + t);
       }
     }
   }
@@ -574,6 +679,10 @@ class FftHistoryConvolution final : public HistoryConvolution {
   // computed by the same operations in the same order whatever the thread count, so the
   // sums are bit-identical.
   void AddSquareByFft(const Level& level, std::size_t begin, std::size_t m, std::size_t outputs) {
+    // Only the split top square feeds the outputs aside, and it goes direct.
+    if (InSide(m + outputs - 1))
+      throw std::logic_error("fft history: a transformed square reaches the outputs aside");
+    ClaimOutputs(m, outputs);
     const std::size_t d = static_cast<std::size_t>(dimension_);
     const std::size_t chunk = static_cast<std::size_t>(layout_.chunk);
     const std::size_t chunks = (d + chunk - 1) / chunk;
@@ -646,21 +755,27 @@ class FftHistoryConvolution final : public HistoryConvolution {
           level.plan->Backward(ys, ys);
         }
         // Scatter-add outputs m..m+P-1 (ring column n % ring, component c0+b), in at most
-        // two runs of consecutive columns.
-        double* future = future_[k].data();
-        const std::size_t ring = layout_.ring;
+        // two runs of consecutive columns; an output written first is assigned (ClaimOutputs:
+        // its column in the shared ring still holds an input, read above).
+        double* future = layout_.shared ? stored_.data() : future_[k].data();
+        const std::size_t ring = layout_.shared ? layout_.stored : layout_.ring;
+        const char* fresh = fresh_.data();
         for (std::size_t t0 = 0; t0 < outputs;) {
           const std::size_t column = (m + t0) % ring;
           const std::size_t run = std::min(outputs - t0, ring - column);
           if (d == 1) {
             const double* yb = y + block + t0;
             double* dst = future + column;
-            for (std::size_t t = 0; t < run; ++t) dst[t] += yb[t];
+            for (std::size_t t = 0; t < run; ++t) dst[t] = fresh[t0 + t] ? yb[t] : dst[t] + yb[t];
           } else {
             for (std::size_t t = 0; t < run; ++t) {
               double* dst = future + (column + t) * d + c0;
               const double* src = y + block + t0 + t;
-              for (std::size_t b = 0; b < chunk; ++b) dst[b] += src[b * slot];
+              if (fresh[t0 + t]) {
+                for (std::size_t b = 0; b < chunk; ++b) dst[b] = src[b * slot];
+              } else {
+                for (std::size_t b = 0; b < chunk; ++b) dst[b] += src[b * slot];
+              }
             }
           }
           t0 += run;
@@ -676,6 +791,10 @@ class FftHistoryConvolution final : public HistoryConvolution {
   Arena arena_;                           // owns every array below
   ArraySpan stored_;                      // d x layout_.stored, column j % stored is g_j
   std::vector<ArraySpan> future_;         // per kernel, d x ring: squares of H_n, n % ring
+                                          // (none when shared: they live in stored_)
+  ArraySpan side_;                        // shared and split: d x side, outputs [L_top, C+1)
+  std::vector<std::size_t> owner_;        // shared: the output column c holds, or kNoOutput
+  std::vector<char> fresh_;               // ClaimOutputs' answer for the square being added
   std::vector<ArraySpan> reversed_lag_;   // per kernel, capacity+1
   std::vector<Level> levels_;             // block sizes r, 2r, 4r, ...
   std::vector<Work> work_;                // one per thread (layout_.threads)
@@ -761,7 +880,7 @@ std::size_t EstimateFftHistoryBytes(int dimension, std::size_t capacity, int num
   const Layout layout = MakeLayout(dimension, capacity, num_kernels, base_block, 0);
   return Arena::HeldBytes(LayoutBytes(layout, dimension, capacity, num_kernels) / sizeof(double),
                           ArenaArrays(layout, num_kernels)) +
-         layout.plan_bytes;
+         OwnerBytes(layout) + layout.plan_bytes;
 }
 
 std::size_t FftHistoryAllocatedBytes(const HistoryConvolution& history) {

@@ -116,6 +116,10 @@ struct FftHistoryOptions {
   std::size_t base_block = kFftHistoryDefaultBaseBlock;  // a power of two >= 1
   int threads = 0;                                       // 0 = automatic (above)
   FftPlanning planning = FftPlanning::kAutomatic;
+  // With one kernel its future contributions live in the input ring (fft.cc,
+  // SharesTheInputRing: half the memory); false gives them a ring of their own, as with
+  // several kernels (tests compare the two bit for bit).
+  bool share_input_ring = true;
 };
 
 // The factory with every option.

@@ -110,14 +110,16 @@ TEST(SolveCliStorage, FailureAfterFoldedPiecesReportsTheSameWithoutOut) {
   EXPECT_GT(j["error_max"].get<double>(), 10 * j["error_final"].get<double>());  // not the last point's
 }
 
-// The bytes the library's plan needs, from its refusal at --memory-limit 1: "about 1.51
-// MiB (...)".
+// The bytes the library's plan needs, in MiB, from its refusal at --memory-limit 1:
+// "about 1.51 MiB (...)" or "about 870 KiB (...)".
 double PlannedMiB(const std::string& args) {
   const auto r = RunFrode("solve " + args + " --quiet --memory-limit 1");
   EXPECT_EQ(r.exit_code, 2) << r.err;
   std::smatch m;
-  EXPECT_TRUE(std::regex_search(r.err, m, std::regex("about ([0-9.]+) MiB"))) << r.err;
-  return m.empty() ? 0.0 : std::strtod(m[1].str().c_str(), nullptr);
+  EXPECT_TRUE(std::regex_search(r.err, m, std::regex("about ([0-9.]+) (KiB|MiB)"))) << r.err;
+  if (m.empty()) return 0.0;
+  const double value = std::strtod(m[1].str().c_str(), nullptr);
+  return m[2].str() == "KiB" ? value / 1024.0 : value;
 }
 
 // Without --out and with the fold (or no grid error) the solve is planned without y:

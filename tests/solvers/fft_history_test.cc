@@ -128,11 +128,11 @@ class FftHistoryAgreesWithDirect : public ::testing::TestWithParam<Case> {};
 
 // CompareAtEveryStep with two kernels of random weights and random values, all uniform in
 // [-1, 1] from one generator seeded with `seed`.
-double CompareRandomAtEveryStep(const Case& c, unsigned seed, double tolerance) {
+double CompareRandomAtEveryStep(const Case& c, unsigned seed, double tolerance, int kernels = 2) {
   const auto [dimension, capacity, base_block] = c;
   const Mesh mesh = Mesh::Uniform(0.0, 1.0, std::max<std::size_t>(capacity, 1));
   std::mt19937 rng(seed);
-  const HistorySetup setup = RandomSetup(dimension, capacity, 2, &mesh, rng);
+  const HistorySetup setup = RandomSetup(dimension, capacity, kernels, &mesh, rng);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   return CompareAtEveryStep(setup, base_block, [&] { return u(rng); }, tolerance);
 }
@@ -337,6 +337,75 @@ TEST(FftHistoryInputRing, AnAppendOrSumBeyondTheCapacityThrows) {
     EXPECT_THROW(history->Append(g), std::logic_error) << capacity;
     EXPECT_EQ(history->size(), capacity + 1);
   }
+}
+
+// ---- one kernel: the future contributions in the input ring (fft.cc, SharesTheInputRing) ----
+
+// The cases of the input ring and of the parametrised comparison, with one kernel: split
+// and unsplit top squares, base blocks down to 1, transformed and direct squares whose
+// outputs overwrite their own inputs (capacity 2^k + 2: the top square of three outputs
+// goes direct, its outputs in the columns of g_0..g_2).
+TEST(FftHistorySharedRing, OneKernelAgreesWithDirectAtEveryStep) {
+  for (const auto& c :
+       {Case{1, 1024, 4}, Case{1, 1025, 1}, Case{1, 1023, 2}, Case{1, 768, 4},
+        Case{1, 2048, 32}, Case{1, 2049, 32}, Case{1, 1026, 32}, Case{3, 512, 1},
+        Case{3, 513, 8}, Case{3, 514, 8}, Case{3, 511, 4}, Case{3, 384, 2},
+        Case{9, 256, 16}, Case{70, 257, 4}, Case{70, 700, 16}, Case{2, 64, 32},
+        Case{2, 65, 32}, Case{2, 66, 32}, Case{2, 31, 32}, Case{1, 0, 64}, Case{1, 1, 1},
+        Case{1, 2, 1}, Case{1, 4097, 64}, Case{3, 4097, 16}}) {
+    const auto [d, capacity, base_block] = c;
+    const double worst = CompareRandomAtEveryStep(
+        c, static_cast<unsigned>(11 * d + capacity + base_block), 1e-14, 1);
+    // (d = 1 keeps a future ring of its own: the comparison covers that layout too.)
+    EXPECT_LE(worst, 1e-14) << "d " << d << " capacity " << capacity << " r " << base_block;
+  }
+}
+
+// Sharing changes where the contributions live, not how they are summed: every sum is
+// bit-identical to the history with a future ring of its own (up to the sign of an exact
+// zero), with one thread and with squares split between threads (d = 1500). A scalar
+// history does not share (the owner indices would take what the future ring takes).
+TEST(FftHistorySharedRing, SumsAreBitIdenticalToAFutureRingOfTheirOwn) {
+  for (const auto& [d, capacity, base_block] :
+       {Case{2, 4097, 32}, Case{2, 4099, 8}, Case{3, 1025, 4}, Case{3, 1026, 4},
+        Case{70, 700, 16}, Case{1500, 257, 32}, Case{1500, 160, 32}}) {
+    const Mesh mesh = Mesh::Uniform(0.0, 1.0, capacity);
+    std::mt19937 rng(static_cast<unsigned>(d + capacity));
+    const HistorySetup setup = RandomSetup(d, capacity, 1, &mesh, rng);
+    FftHistoryOptions options;
+    options.base_block = base_block;
+    std::string error;
+    auto shared = CreateFftHistoryConvolution(setup, options, &error);
+    options.share_input_ring = false;
+    auto own = CreateFftHistoryConvolution(setup, options, &error);
+    ASSERT_NE(shared, nullptr) << error;
+    ASSERT_NE(own, nullptr) << error;
+    EXPECT_LT(FftHistoryAllocatedBytes(*shared), FftHistoryAllocatedBytes(*own));
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    Eigen::VectorXd g(d), a(d), b(d);
+    for (std::size_t n = 0; n <= capacity; ++n) {
+      shared->Sum(0, a);
+      own->Sum(0, b);
+      ASSERT_TRUE((a.array() == b.array()).all())
+          << "d " << d << " capacity " << capacity << " n " << n;
+      for (int i = 0; i < d; ++i) g[i] = u(rng);
+      shared->Append(g);
+      own->Append(g);
+    }
+  }
+}
+
+// d = 3, capacity 2^10, base block 32, one kernel: the input ring's 512 columns also hold
+// the future contributions, the split top square's one output has a column aside, and
+// each ring column has its owner's index; no future ring of 513 columns.
+TEST(FftHistorySharedRing, AllocatesOneRingForInputsAndContributions) {
+  const std::size_t capacity = 1024;
+  auto history = MakeRandomFft(3, capacity, 1, 32, 1, 2);
+  ASSERT_NE(history, nullptr);
+  const std::size_t spectra = 2 * ((32 + 1) + (64 + 1) + (128 + 1) + (256 + 1) + (512 + 1));
+  const std::size_t doubles = 3 * 512 + 3 * 1 + 1025 + spectra + 2 * 3 * 1032;
+  EXPECT_EQ(FftHistoryAllocatedBytes(*history), 8 * doubles + 8 * 512);
+  EXPECT_GE(EstimateFftHistoryBytes(3, capacity, 1), 8 * doubles + 8 * 512);
 }
 
 // ---- memory estimate ----
