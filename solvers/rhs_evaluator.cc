@@ -56,7 +56,7 @@ void RhsEvaluator::Guard(const char* callback, double t, Call&& call) {
 bool RhsEvaluator::Evaluate(double t, const Eigen::VectorXd& y, Eigen::VectorXd& f) {
   f.resize(problem_.dimension());
   {
-    SampledTimer timer(&stats_->seconds_rhs, f_sampler_);
+    ScopedTimer timer(&stats_->seconds_rhs, f_sampler_.NextWeight());
     GuardCallback("f", t, [&] { problem_.rhs(t, y, f); });
   }
   ++stats_->rhs_evaluations;

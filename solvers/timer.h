@@ -46,19 +46,23 @@ class CallClock {
   }
 };
 
-// Adds the wall time of its scope to *accumulator (seconds).
+// Adds the wall time of its scope, times `weight`, to *accumulator (seconds); weight 0
+// reads no clock (a call CallSampler below leaves untimed).
 class ScopedTimer {
  public:
-  explicit ScopedTimer(double* accumulator) : accumulator_(accumulator), start_(CallClock::Now()) {}
+  explicit ScopedTimer(double* accumulator, double weight = 1.0)
+      : accumulator_(accumulator), weight_(weight), start_(weight > 0.0 ? CallClock::Now() : 0) {}
   ~ScopedTimer() {
+    if (weight_ == 0.0) return;
     const std::uint64_t ticks = CallClock::Now() - start_;  // before a first-use calibration
-    *accumulator_ += static_cast<double>(ticks) * CallClock::SecondsPerTick();
+    *accumulator_ += weight_ * static_cast<double>(ticks) * CallClock::SecondsPerTick();
   }
   ScopedTimer(const ScopedTimer&) = delete;
   ScopedTimer& operator=(const ScopedTimer&) = delete;
 
  private:
   double* accumulator_;
+  double weight_;
   std::uint64_t start_;
 };
 
@@ -91,26 +95,6 @@ class CallSampler {
  private:
   std::uint64_t calls_ = 0;
   std::uint64_t state_ = 0x9e3779b97f4a7c15u;
-};
-
-// Adds the wall time of its scope, weighted as the sampler says, to *accumulator.
-class SampledTimer {
- public:
-  SampledTimer(double* accumulator, CallSampler& sampler)
-      : accumulator_(accumulator), weight_(sampler.NextWeight()),
-        start_(weight_ > 0.0 ? CallClock::Now() : 0) {}
-  ~SampledTimer() {
-    if (weight_ == 0.0) return;
-    const std::uint64_t ticks = CallClock::Now() - start_;
-    *accumulator_ += weight_ * static_cast<double>(ticks) * CallClock::SecondsPerTick();
-  }
-  SampledTimer(const SampledTimer&) = delete;
-  SampledTimer& operator=(const SampledTimer&) = delete;
-
- private:
-  double* accumulator_;
-  double weight_;
-  std::uint64_t start_;
 };
 
 }  // namespace frode

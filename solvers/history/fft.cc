@@ -136,7 +136,7 @@ std::size_t StoredColumns(const Layout& layout, std::size_t capacity) {
 // + 1 to 4097, base blocks 1 .. 32) finds no pair whose lives overlap, only pairs where the
 // input's last read is the square that first writes the output. That square reads its
 // inputs (per component chunk) before it writes, and assigns the outputs it writes first
-// (FreshOutputs). The split top square's P <= 2 outputs [L_top, C + 1) are the exception
+// (ClaimOutputs). The split top square's P <= 2 outputs [L_top, C + 1) are the exception
 // (they are pending while the whole ring turns over): they have columns of their own.
 // With K >= 2 kernels the others' futures would still need rings of their own; only K = 1
 // (the product-integration, L1 and flmm schemes) shares, which halves its memory. A scalar
@@ -766,7 +766,8 @@ class FftHistoryConvolution final : public HistoryConvolution {
           if (d == 1) {
             const double* yb = y + block + t0;
             double* dst = future + column;
-            for (std::size_t t = 0; t < run; ++t) dst[t] = fresh[t0 + t] ? yb[t] : dst[t] + yb[t];
+            // (A scalar history never shares the input ring: nothing is written first.)
+            for (std::size_t t = 0; t < run; ++t) dst[t] += yb[t];
           } else {
             for (std::size_t t = 0; t < run; ++t) {
               double* dst = future + (column + t) * d + c0;

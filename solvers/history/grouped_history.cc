@@ -79,7 +79,7 @@ void GroupedHistory::Append(const Eigen::VectorXd& g) {
 }
 
 void GroupedHistory::Sum(int kernel, Eigen::VectorXd& out) {
-  SampledTimer timer(&stats_->seconds_history, sum_sampler_);
+  ScopedTimer timer(&stats_->seconds_history, sum_sampler_.NextWeight());
   if (single_group_) {
     out.resize(histories_[0]->dimension());
     histories_[0]->Sum(kernel, out);

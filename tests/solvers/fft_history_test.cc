@@ -344,7 +344,8 @@ TEST(FftHistoryInputRing, AnAppendOrSumBeyondTheCapacityThrows) {
 // The cases of the input ring and of the parametrised comparison, with one kernel: split
 // and unsplit top squares, base blocks down to 1, transformed and direct squares whose
 // outputs overwrite their own inputs (capacity 2^k + 2: the top square of three outputs
-// goes direct, its outputs in the columns of g_0..g_2).
+// goes direct, its outputs in the columns of g_0..g_2). The d = 1 cases keep a future
+// ring of their own (SharesTheInputRing), so that layout is covered with one kernel too.
 TEST(FftHistorySharedRing, OneKernelAgreesWithDirectAtEveryStep) {
   for (const auto& c :
        {Case{1, 1024, 4}, Case{1, 1025, 1}, Case{1, 1023, 2}, Case{1, 768, 4},
@@ -356,7 +357,6 @@ TEST(FftHistorySharedRing, OneKernelAgreesWithDirectAtEveryStep) {
     const auto [d, capacity, base_block] = c;
     const double worst = CompareRandomAtEveryStep(
         c, static_cast<unsigned>(11 * d + capacity + base_block), 1e-14, 1);
-    // (d = 1 keeps a future ring of its own: the comparison covers that layout too.)
     EXPECT_LE(worst, 1e-14) << "d " << d << " capacity " << capacity << " r " << base_block;
   }
 }
